@@ -1,0 +1,9 @@
+#version 330
+// __Quad: a full-screen quad drawn with identity matrices.
+in vec4 position;
+in vec2 texCoord0;
+out vec2 uv;
+void main() {
+    uv = texCoord0;
+    gl_Position = vec4(position.xy, 0.0, 1.0);
+}

@@ -1,0 +1,229 @@
+"""The `nauscat` command line: argument parsing, messages and exit codes; nothing else.
+
+Exit codes: 0 ok, 2 bad input (project, shader, arguments), 3 OpenGL failure."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+from .errors import Diagnostic, GLError, NauscatError
+
+EXIT_OK, EXIT_BAD_INPUT, EXIT_GL = 0, 2, 3
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = text.lower().split("x")
+        size = int(w), int(h)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a size: write WIDTHxHEIGHT, e.g. 512x512") from None
+    if not (0 < size[0] <= 16384 and 0 < size[1] <= 16384):
+        raise argparse.ArgumentTypeError(f"size {text} is out of range: each side must be in [1, 16384]")
+    return size
+
+
+def _positive(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a positive whole number")
+    return n
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="nauscat", description="Run Nau3D-style XML projects headless on moderngl.")
+    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    r = sub.add_parser("render", help="render a project to a PNG (headless by default)")
+    r.add_argument("project", help="the project .xml file")
+    r.add_argument("-o", "--output", help="PNG file to write (required unless --window)")
+    r.add_argument("--size", type=_size, help="output size WIDTHxHEIGHT (default: the project's)")
+    r.add_argument("--frames", type=_positive, default=1, help="frames to render before reading (default 1)")
+    r.add_argument("--pipeline", help="pipeline to run (default: the project's active one)")
+    r.add_argument("--window", action="store_true", help="open a glfw window; drag to orbit the camera")
+    r.add_argument("--lenient", action="store_true", help="report unknown tags and missing files as warnings")
+    r.add_argument("--strict", action="store_true", help="require well-formed XML")
+    r.add_argument("--target", help="write this render-target attachment instead of the output")
+
+    v = sub.add_parser("validate", help="load and check a project without OpenGL")
+    v.add_argument("project")
+    v.add_argument("--lenient", action="store_true", help="report unknown tags and missing files as warnings")
+    v.add_argument("--strict", action="store_true", help="require well-formed XML")
+
+    p = sub.add_parser("plan", help="print which passes run, what each reads and writes, and what is skipped")
+    p.add_argument("project")
+    p.add_argument("--pipeline")
+    p.add_argument("--lenient", action="store_true")
+
+    sub.add_parser("info", help="print the OpenGL renderer, version and EGL devices")
+    return parser
+
+
+def _print_diagnostics(diags: list[Diagnostic], quiet_warnings: bool = False) -> None:
+    for d in diags:
+        if d.severity == "warning" and quiet_warnings:
+            continue
+        print(str(d), file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.version:
+        from . import __version__
+
+        print(f"nauscat {__version__}")
+        return EXIT_OK
+    if args.command is None:
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    try:
+        return COMMANDS[args.command](args)
+    except NauscatError as exc:
+        _print_diagnostics(exc.diagnostics)
+        n = len(exc.errors)
+        if n > 1:
+            print(f"{n} errors", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except MemoryError:
+        print("error: out of memory", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # a bug in nauscat: say so plainly instead of a traceback
+        if os.environ.get("NAUSCAT_DEBUG"):
+            raise
+        print(f"internal error: {type(exc).__name__}: {exc} (set NAUSCAT_DEBUG=1 for a traceback; please report "
+              "it)", file=sys.stderr)
+        return 1
+
+
+def cmd_validate(args) -> int:
+    from .project.loader import load
+
+    project = load(args.project, lenient=args.lenient, strict=args.strict)
+    _print_diagnostics(project.diagnostics)
+    passes = sum(len(p.passes) for p in project.pipelines)
+    print(f"{args.project}: ok — project '{project.name}', {len(project.pipelines)} pipeline(s), {passes} pass(es), "
+          f"{len(project.libraries) - 1} material librar{'y' if len(project.libraries) == 2 else 'ies'}, "
+          f"{len(project.warnings)} warning(s)")
+    return EXIT_OK
+
+
+def cmd_plan(args) -> int:
+    from .project.loader import load
+    from .project.plan import make_plan
+
+    project = load(args.project, lenient=args.lenient)
+    _print_diagnostics(project.diagnostics)
+    try:
+        plan = make_plan(project, args.pipeline)
+    except KeyError:
+        names = ", ".join(p.name for p in project.pipelines)
+        raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}") from None
+    print(plan.format())
+    return EXIT_OK
+
+
+def write_png_atomic(path: str, image) -> None:
+    """Write through a temporary file in the same folder, then rename: never a half-written PNG."""
+    from PIL import Image
+
+    folder = os.path.dirname(os.path.abspath(path)) or "."
+    if not os.path.isdir(folder):
+        raise NauscatError(f"cannot write {path}: folder {folder} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=".nauscat-", suffix=".png", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            Image.fromarray(image).save(fh, format="PNG")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def to_display(image):
+    """8-bit RGBA (or grey/RG padded) for a PNG: floats are clamped to [0, 1]."""
+    import numpy as np
+
+    arr = np.asarray(image)
+    if arr.dtype != np.uint8:
+        if np.issubdtype(arr.dtype, np.floating):
+            arr = np.nan_to_num(arr.astype(np.float32), nan=0.0, posinf=1.0, neginf=0.0)
+            arr = (np.clip(arr, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+        else:
+            arr = np.clip(arr, 0, 255).astype(np.uint8)
+    c = arr.shape[2]
+    if c == 1:
+        arr = np.repeat(arr, 3, axis=2)
+    elif c == 2:
+        arr = np.concatenate([arr, np.zeros_like(arr[..., :1])], axis=2)
+    return arr
+
+
+def cmd_render(args) -> int:
+    from .project.loader import load
+    from .render.runtime import Runtime
+
+    if not args.output and not args.window:
+        raise NauscatError("render needs -o OUT.png (or --window to look at it)")
+    if args.output and not args.output.lower().endswith(".png"):
+        raise NauscatError(f"output '{args.output}' must be a .png file")
+    t0 = time.perf_counter()
+    project = load(args.project, lenient=args.lenient, strict=args.strict)
+    if args.pipeline and args.pipeline not in [p.name for p in project.pipelines]:
+        names = ", ".join(p.name for p in project.pipelines)
+        raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}")
+    keep = (args.target,) if args.target else ()
+    runtime = Runtime(project, size=args.size, backend="window" if args.window else "egl",
+                      pipeline=args.pipeline, keep=keep if keep and "::" in keep[0] else ())
+    try:
+        if args.target and "::" not in args.target:
+            qualified = runtime._find_attachment(args.target)
+            if qualified and qualified not in runtime.targets():
+                runtime.release()
+                runtime = Runtime(project, size=args.size, pipeline=args.pipeline, keep=(qualified,))
+        if args.window:
+            runtime.run_window()
+        runtime.render(args.frames)
+        if args.output:
+            image = runtime.read(args.target or "output")
+            write_png_atomic(args.output, to_display(image))
+        _print_diagnostics(project.diagnostics + runtime.diagnostics)
+        renderer = runtime.ctx.info["GL_RENDERER"]
+        if args.output:
+            h, w = image.shape[:2]
+            print(f"wrote {args.output} ({w}x{h}, {args.frames} frame(s), {len(runtime.plan.live)} pass(es)) in "
+                  f"{time.perf_counter() - t0:.2f} s on {renderer}")
+    finally:
+        runtime.release()
+    return EXIT_OK
+
+
+def cmd_info(args) -> int:
+    from .render.context import create_standalone, egl_devices
+
+    ctx = create_standalone()
+    info = ctx.info
+    print(f"renderer:  {info['GL_RENDERER']}")
+    print(f"vendor:    {info['GL_VENDOR']}")
+    print(f"version:   {info['GL_VERSION']}")
+    print(f"GLSL:      {ctx.version_code}")
+    print(f"max texture size: {info.get('GL_MAX_TEXTURE_SIZE')}")
+    ctx.release()
+    for line in egl_devices():
+        print(f"EGL {line}")
+    threads = os.environ.get("LP_NUM_THREADS")
+    print(f"LP_NUM_THREADS: {threads if threads else '(unset: llvmpipe uses one thread per core)'}")
+    return EXIT_OK
+
+
+COMMANDS = {"render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info}

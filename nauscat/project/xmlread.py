@@ -1,0 +1,382 @@
+"""Read Nau3D's XML family (.xml, .mlib) into light nodes that remember where they came from.
+
+Two paths produce the same `Node` tree:
+- well-formed files go through lxml with a locked-down parser (no DTD, no entity expansion, no
+  network); positions are recovered by walking the source text in document order;
+- TinyXML-era files (unquoted values, `--` in comments, text before `<?xml`) go through our own
+  tolerant tokenizer, which follows the rules of nau3d-format.md §2.1.
+Values stay raw strings: numbers are read by prefix later, as TinyXML's sscanf did.
+"""
+from __future__ import annotations
+
+import os
+import re
+
+from ..errors import LoadError, Location, SourceText
+
+_NAME_START = re.compile(r"[A-Za-z_:]")
+_NAME = re.compile(r"[A-Za-z_:][A-Za-z0-9_:.\-]*")
+_WS = " \t\r\n"
+_PREDEFINED = {"lt": "<", "gt": ">", "amp": "&", "quot": '"', "apos": "'"}
+_ENTITY = re.compile(r"&(#x[0-9A-Fa-f]+|#[0-9]+|[A-Za-z_][A-Za-z0-9_.\-]*);")
+_DTD = re.compile(r"<!\s*(DOCTYPE|ENTITY)", re.IGNORECASE)
+
+MAX_FILE_BYTES = 64 * 1024 * 1024  # a project file larger than this is not a hand-written project
+
+
+class Node:
+    """An element: tag, raw attribute strings, children, and offsets into its source."""
+
+    __slots__ = ("tag", "attrs", "attr_offsets", "children", "source", "offset")
+
+    def __init__(self, tag: str, source: SourceText, offset: int):
+        self.tag = tag
+        self.attrs: dict[str, str] = {}
+        self.attr_offsets: dict[str, int] = {}
+        self.children: list[Node] = []
+        self.source = source
+        self.offset = offset
+
+    @property
+    def loc(self) -> Location:
+        return Location(self.source, self.offset)
+
+    def attr_loc(self, name: str) -> Location:
+        return Location(self.source, self.attr_offsets.get(name, self.offset))
+
+    def get(self, name: str, default: str | None = None) -> str | None:
+        return self.attrs.get(name, default)
+
+    def find(self, tag: str) -> "Node | None":
+        for child in self.children:
+            if child.tag == tag:
+                return child
+        return None
+
+    def findall(self, tag: str) -> list["Node"]:
+        return [c for c in self.children if c.tag == tag]
+
+    def __repr__(self) -> str:
+        return f"<Node {self.tag} {self.attrs} at {self.loc}>"
+
+    def same_as(self, other: "Node") -> bool:
+        """Structural and positional equality (used to check both reading paths agree)."""
+        return (
+            self.tag == other.tag
+            and self.attrs == other.attrs
+            and self.offset == other.offset
+            and self.attr_offsets == other.attr_offsets
+            and len(self.children) == len(other.children)
+            and all(a.same_as(b) for a, b in zip(self.children, other.children))
+        )
+
+
+def read_file(path: str, *, strict: bool = False) -> Node:
+    """Read `path` and return its root node. Raises LoadError with file:line:col on bad input."""
+    try:
+        size = os.path.getsize(path)
+        if size > MAX_FILE_BYTES:
+            raise LoadError(f"file is {size} bytes, larger than the {MAX_FILE_BYTES}-byte limit for a project file",
+                            Location.at(path, 1))
+        with open(path, "rb") as fh:
+            raw = fh.read()
+    except FileNotFoundError:
+        raise LoadError(f"file not found: {path}") from None
+    except IsADirectoryError:
+        raise LoadError(f"expected a file, found a directory: {path}") from None
+    except OSError as exc:
+        raise LoadError(f"cannot read {path}: {exc.strerror}") from None
+    return read_bytes(raw, path, strict=strict)
+
+
+def read_bytes(raw: bytes, path: str, *, strict: bool = False, force_tolerant: bool = False) -> Node:
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    text = raw.decode("utf-8", errors="replace")
+    source = SourceText(path, text)
+    if "\x00" in text:
+        raise LoadError("file contains NUL bytes: not an XML text file", Location(source, text.index("\x00")))
+    if not force_tolerant and not _DTD.search(text):
+        root = _read_with_lxml(raw, source)
+        if root is not None:
+            return root
+    if strict:
+        _strict_error(raw, source)
+    return _Tokenizer(source).parse()
+
+
+# ----------------------------------------------------------------------------------------- lxml
+
+def _lxml_parser():
+    from lxml import etree
+
+    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
+                           huge_tree=False, recover=False, remove_blank_text=False)
+
+
+def _read_with_lxml(raw: bytes, source: SourceText) -> Node | None:
+    from lxml import etree
+
+    try:
+        tree = etree.fromstring(raw.lstrip(), _lxml_parser()).getroottree()
+    except (etree.XMLSyntaxError, ValueError):
+        return None
+    text = source.text
+    cursor = 0
+    root_el = tree.getroot()
+    # comments and processing instructions before the root can contain '<tag', so walk them too
+    for sibling in reversed(list(root_el.itersiblings(preceding=True))):
+        cursor = _skip_special(text, cursor, sibling)
+        if cursor < 0:
+            return None
+
+    def build(el) -> Node | None:
+        nonlocal cursor
+        tag = el.tag
+        pos = _find_tag(text, tag, cursor)
+        if pos < 0:
+            return None
+        node = Node(tag, source, pos + 1)
+        end = _tag_end(text, pos)
+        for name, value in el.attrib.items():
+            m = re.compile(r"[\s,]" + re.escape(name) + r"\s*=").search(text, pos, end)
+            node.attrs[name] = value
+            node.attr_offsets[name] = (m.start() + 1) if m else pos + 1
+        cursor = pos + 1 + len(tag)
+        for child in el:
+            if isinstance(child.tag, str):
+                sub = build(child)
+                if sub is None:
+                    return None
+                node.children.append(sub)
+            else:
+                cursor = _skip_special(text, cursor, child)
+                if cursor < 0:
+                    return None
+        return node
+
+    return build(root_el)
+
+
+def _skip_special(text: str, cursor: int, el) -> int:
+    from lxml import etree
+
+    if isinstance(el, etree._Comment):
+        start = text.find("<!--", cursor)
+        end = text.find("-->", start + 4) if start >= 0 else -1
+        return end + 3 if end >= 0 else -1
+    start = text.find("<?", cursor)
+    end = text.find("?>", start + 2) if start >= 0 else -1
+    return end + 2 if end >= 0 else -1
+
+
+def _find_tag(text: str, tag: str, cursor: int) -> int:
+    pattern = re.compile("<" + re.escape(tag) + r"(?=[\s/>])")
+    while True:
+        m = pattern.search(text, cursor)
+        if not m:
+            return -1
+        # CDATA may hide a '<tag' in text content; skip past any CDATA section we land in
+        cdata = text.rfind("<![CDATA[", cursor, m.start())
+        if cdata >= 0 and text.find("]]>", cdata) > m.start():
+            cursor = text.find("]]>", cdata) + 3
+            continue
+        return m.start()
+
+
+def _tag_end(text: str, pos: int) -> int:
+    quote = None
+    for i in range(pos, len(text)):
+        ch = text[i]
+        if quote:
+            if ch == quote:
+                quote = None
+        elif ch in "\"'":
+            quote = ch
+        elif ch == ">":
+            return i
+    return len(text)
+
+
+def _strict_error(raw: bytes, source: SourceText) -> None:
+    from lxml import etree
+
+    try:
+        etree.fromstring(raw.lstrip(), _lxml_parser())
+    except etree.XMLSyntaxError as exc:
+        line, col = exc.position if exc.position else (1, 1)
+        raise LoadError(f"not well-formed XML (--strict): {exc.msg}",
+                        Location.at(source.path, line, col)) from None
+    if _DTD.search(source.text):
+        m = _DTD.search(source.text)
+        raise LoadError("DTD and entity declarations are refused: nauscat never expands entities",
+                        Location(source, m.start()))
+
+
+# ------------------------------------------------------------------------------ tolerant tokenizer
+
+class _Tokenizer:
+    """TinyXML 2.6-compatible reading, as described in nau3d-format.md §2.1."""
+
+    def __init__(self, source: SourceText):
+        self.src = source
+        self.text = source.text
+        self.n = len(self.text)
+
+    def fail(self, message: str, offset: int):
+        raise LoadError(message, Location(self.src, offset))
+
+    def parse(self) -> Node:
+        text, n = self.text, self.n
+        i = 0
+        root: Node | None = None
+        stack: list[Node] = []
+        while i < n:
+            lt = text.find("<", i)
+            if lt < 0:
+                break
+            i = lt
+            if text.startswith("<!--", i):
+                end = text.find("-->", i + 4)
+                if end < 0:
+                    self.fail("comment opened here is never closed (missing '-->')", i)
+                i = end + 3
+            elif text.startswith("<![CDATA[", i):
+                end = text.find("]]>", i + 9)
+                if end < 0:
+                    self.fail("CDATA section opened here is never closed (missing ']]>')", i)
+                i = end + 3
+            elif text.startswith("<!", i):
+                if _DTD.match(text, i):
+                    self.fail("DTD and entity declarations are refused: nauscat never expands entities "
+                              "and never fetches external references", i)
+                end = text.find(">", i)
+                if end < 0:
+                    self.fail("declaration opened here is never closed (missing '>')", i)
+                i = end + 1
+            elif text.startswith("<?", i):
+                end = text.find("?>", i + 2)
+                if end < 0:
+                    end = text.find(">", i + 2)
+                    if end < 0:
+                        self.fail("processing instruction opened here is never closed (missing '?>')", i)
+                    i = end + 1
+                else:
+                    i = end + 2
+            elif text.startswith("</", i):
+                m = _NAME.match(text, i + 2)
+                if not m:
+                    self.fail("expected an element name after '</'", i + 2)
+                name = m.group(0)
+                j = self._skip_ws(m.end())
+                if j >= n or text[j] != ">":
+                    self.fail(f"expected '>' to end the closing tag </{name}>", j)
+                for depth in range(len(stack) - 1, -1, -1):
+                    if stack[depth].tag == name:
+                        del stack[depth:]
+                        break
+                else:
+                    if root is not None and not stack:
+                        break  # text after the root element is ignored, as TinyXML does
+                    self.fail(f"closing tag </{name}> does not match any open element"
+                              + (f" (innermost open: <{stack[-1].tag}>)" if stack else ""), i)
+                i = j + 1
+                if root is not None and not stack:
+                    break
+            else:
+                if i + 1 >= n or not _NAME_START.match(text, i + 1):
+                    self.fail("'<' must start an element, a comment or a declaration "
+                              "(write '&lt;' for a literal '<')", i)
+                if root is not None and not stack:
+                    break  # anything after the root element is ignored
+                node, i, closed = self._element(i)
+                if stack:
+                    stack[-1].children.append(node)
+                else:
+                    root = node
+                if not closed:
+                    stack.append(node)
+                elif root is node:
+                    break
+        if root is None:
+            self.fail("no root element: the file holds no XML element", 0)
+        if stack:
+            open_el = stack[-1]
+            self.fail(f"element <{open_el.tag}> opened here is never closed (file truncated?)", open_el.offset)
+        return root
+
+    def _skip_ws(self, i: int) -> int:
+        text, n = self.text, self.n
+        while i < n and text[i] in _WS:
+            i += 1
+        return i
+
+    def _element(self, lt: int) -> tuple[Node, int, bool]:
+        text, n = self.text, self.n
+        m = _NAME.match(text, lt + 1)
+        node = Node(m.group(0), self.src, lt + 1)
+        i = m.end()
+        while True:
+            while i < n and (text[i] in _WS or text[i] == ","):
+                i += 1
+            if i >= n:
+                self.fail(f"start tag <{node.tag}> is never closed (missing '>')", lt)
+            ch = text[i]
+            if ch == ">":
+                return node, i + 1, False
+            if ch == "/":
+                if i + 1 < n and text[i + 1] == ">":
+                    return node, i + 2, True
+                self.fail(f"unexpected '/' inside <{node.tag}> (unquoted values cannot contain '/'; quote them)", i)
+            am = _NAME.match(text, i)
+            if not am:
+                self.fail(f"unexpected character {ch!r} inside <{node.tag}>: expected an attribute name, '>' or '/>'", i)
+            name, name_at = am.group(0), i
+            i = self._skip_ws(am.end())
+            value = ""
+            if i < n and text[i] == "=":
+                i = self._skip_ws(i + 1)
+                if i >= n:
+                    self.fail(f"attribute '{name}' has no value", name_at)
+                if text[i] in "\"'":
+                    quote = text[i]
+                    end = text.find(quote, i + 1)
+                    if end < 0:
+                        self.fail(f"value of attribute '{name}' opened here is never closed (missing {quote})", i)
+                    value = text[i + 1:end]
+                    i = end + 1
+                else:
+                    j = i
+                    while j < n and text[j] not in _WS and text[j] not in "/>":
+                        j += 1
+                    value = text[i:j]
+                    i = j
+            if name in node.attrs:
+                self.fail(f"attribute '{name}' appears twice in <{node.tag}>", name_at)
+            node.attrs[name] = self._decode(value, name_at)
+            node.attr_offsets[name] = name_at
+
+    def _decode(self, value: str, at: int) -> str:
+        if "&" not in value:
+            return value
+
+        def repl(m: re.Match) -> str:
+            ref = m.group(1)
+            if ref.startswith("#x"):
+                return _char(int(ref[2:], 16))
+            if ref.startswith("#"):
+                return _char(int(ref[1:]))
+            if ref in _PREDEFINED:
+                return _PREDEFINED[ref]
+            self.fail(f"undefined entity '&{ref};': only &lt; &gt; &amp; &quot; &apos; and character "
+                      "references are read (nauscat never expands entities)", at)
+            return ""
+
+        return _ENTITY.sub(repl, value)
+
+
+def _char(code: int) -> str:
+    try:
+        return chr(code)
+    except (ValueError, OverflowError):
+        return "\ufffd"

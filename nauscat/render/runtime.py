@@ -1,0 +1,528 @@
+"""Runs a project's active pipeline, frame by frame, on a moderngl context.
+
+Per frame, each live pass (see project.plan): bind its render target or the output, set the
+viewport, clear, set the pass's depth state, then draw its scenes, each object with the material the
+pass's materialMaps/injectionMaps give it; a quad pass draws one full-screen quad."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import Diagnostic, GLError, LoadError, Location, NauscatError, ShaderError
+from ..geometry import Mesh
+from ..project import model as m
+from ..project.plan import OUTPUT, Plan, make_plan
+from .formats import NUMPY_DTYPES
+from .resources import Resources, SceneItem, Target
+from .transforms import CameraMatrices
+from .uniforms import Binding, DrawContext, accepts, glsl_type_name, make_getter
+
+DEPTH_FUNCS = {"LESS": "<", "NEVER": "0", "ALWAYS": "1", "LEQUAL": "<=", "EQUAL": "==", "GEQUAL": ">=",
+               "GREATER": ">", "NOT_EQUAL": "!="}
+STATE_KEYS = ("DEPTH_TEST", "DEPTH_FUNC", "DEPTH_MASK", "CULL_FACE", "CULL_TYPE", "BLEND", "BLEND_SRC",
+              "BLEND_DST", "BLEND_EQUATION", "COLOR_MASK_B4")
+
+
+def _quad_mesh() -> Mesh:
+    pos = np.array([[-1, -1, -1, 1], [1, -1, -1, 1], [1, 1, -1, 1], [-1, 1, -1, 1]], dtype="f4")
+    uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype="f4")
+    normal = np.tile(np.array([0, 0, 1], dtype="f4"), (4, 1))
+    return Mesh("__Quad", "__Quad", "TRIANGLES", {"position": pos, "texCoord0": uv, "normal": normal},
+                np.array([0, 1, 2, 0, 2, 3], dtype="u4"))
+
+
+@dataclass
+class DrawItem:
+    vao: Any
+    bindings: list[Binding]
+    textures: list[tuple[int, Any, Any]]  # (unit, texture, sampler)
+    state: tuple
+    order: int
+    model: np.ndarray
+    material: m.MaterialDef
+    mode: int
+
+
+@dataclass
+class PassRun:
+    """A live pass ready to draw: its target, and draw items built on first use."""
+
+    pass_: m.Pass
+    target: Target | None
+    items: list[DrawItem] | None = None
+    seconds: list[float] = field(default_factory=list)
+
+
+class Runtime:
+    """`Runtime(project, size=(w, h))` then `.render(frames)` and `.read(name)`.
+
+    `keep` names extra render-target attachments to compute even if the output does not need them
+    (so they can be read); `backend` is "egl" (headless) or "window" (glfw)."""
+
+    def __init__(self, project: m.Project, size: tuple[int, int] | None = None, backend: str = "egl",
+                 pipeline: str | None = None, keep: tuple[str, ...] = (), ctx=None):
+        self.project = project
+        self.size = tuple(size) if size else (project.width, project.height)
+        if self.size[0] <= 0 or self.size[1] <= 0 or max(self.size) > 16384:
+            raise LoadError(f"output size {self.size[0]}x{self.size[1]} is out of range: each side must be in "
+                            "[1, 16384]")
+        self.window = None
+        self.owns_context = ctx is None
+        if ctx is not None:
+            self.ctx = ctx
+        elif backend == "egl":
+            from .context import create_standalone
+            self.ctx = create_standalone()
+        elif backend == "window":
+            from .context import Window
+            self.window = Window(self.size[0], self.size[1], f"nauscat - {project.name}")
+            self.ctx = self.window.ctx
+        else:
+            raise GLError(f"unknown backend '{backend}'; valid: egl, window")
+        self.diagnostics: list[Diagnostic] = []
+        self.plan: Plan = make_plan(project, pipeline, keep)
+        self.resources = Resources(self.ctx, project, self.diagnostics)
+        self.frame = 0
+        self.start_time = time.perf_counter()
+        # mutable copies: scripts and the window's orbit change these, never the model
+        self.cameras = {n: m.Camera(c.name, c.type_name, dict(c.values), c.loc, c.explicit)
+                        for n, c in project.cameras.items()}
+        self.lights = {n: m.Light(l.name, l.type_name, dict(l.values), l.loc, l.explicit)
+                       for n, l in project.lights.items()}
+        self.renderer_values = dict(project.registry["RENDERER"].defaults())
+        self.renderer_values.update(project.user_values.get("RENDERER", {}))
+        self._passes = {p.full_name: p for pl in project.pipelines for p in pl.passes}
+        self._quad = _quad_mesh()
+        self._dc = DrawContext()
+        self._dc.runtime = self
+        self._output = self._make_output()
+        self._runs: list[PassRun] = []
+        try:
+            for pp in self.plan.live:
+                p = pp.pass_
+                target = self.resources.target(p.render_target) if p.render_target else None
+                self._runs.append(PassRun(p, target))
+        except Exception:
+            self.release()
+            raise
+
+    # ------------------------------------------------------------------ output
+    def _make_output(self):
+        if self.window is not None:
+            return self.ctx.detect_framebuffer()
+        colour = self.ctx.texture(self.size, 4)
+        depth = self.ctx.depth_texture(self.size)
+        self._output_textures = (colour, depth)
+        return self.ctx.framebuffer(color_attachments=[colour], depth_attachment=depth)
+
+    # ------------------------------------------------------------------ frames
+    def render(self, frames: int = 1) -> "Runtime":
+        for _ in range(frames):
+            self.render_frame()
+        return self
+
+    def render_frame(self) -> None:
+        ctx = self.ctx
+        for run in self._runs:
+            if not self._runs_this_frame(run.pass_):
+                continue
+            self._execute(run)
+        err = ctx.error
+        if err != "GL_NO_ERROR":
+            raise GLError(f"OpenGL reported {err} during frame {self.frame}")
+        self.frame += 1
+        self.renderer_values["FRAME_COUNT"] = self.frame
+
+    def _runs_this_frame(self, p: m.Pass) -> bool:
+        f, mode = self.frame, p.mode
+        return (mode == "RUN_ALWAYS" or (mode == "RUN_ONCE" and f == 0) or (mode == "SKIP_FIRST_FRAME" and f > 0)
+                or (mode == "RUN_EVEN" and f % 2 == 0) or (mode == "RUN_ODD" and f % 2 == 1))
+
+    def _execute(self, run: PassRun) -> None:
+        ctx, p = self.ctx, run.pass_
+        values = p.values
+        if run.target is not None:
+            fbo = run.target.fbo
+            w, h = run.target.size
+            vp_values = {"ORIGIN": (0.0, 0.0), "SIZE": (float(w), float(h)), "ABSOLUTE_ORIGIN": (0.0, 0.0),
+                         "ABSOLUTE_SIZE": (float(w), float(h)), "RATIO": 0.0, "ABSOLUTE_RATIO": w / h,
+                         "FULL": True, "CLEAR_COLOR": run.target.definition.values["CLEAR_VALUES"]}
+            clear_colour = run.target.definition.values["CLEAR_VALUES"]
+        else:
+            fbo = self._output
+            vp_values = self.viewport_values(self._pass_viewport(p))
+            clear_colour = vp_values["CLEAR_COLOR"]
+        ox, oy = vp_values["ABSOLUTE_ORIGIN"]
+        vw, vh = vp_values["ABSOLUTE_SIZE"]
+        viewport = (int(ox), int(oy), int(vw), int(vh))
+        fbo.use()
+        fbo.viewport = viewport
+        colour_clear, depth_clear = values["COLOR_CLEAR"], values["DEPTH_CLEAR"]
+        if colour_clear or depth_clear:
+            # glClear honours the write masks: mask out what this pass does not clear
+            fbo.color_mask = (bool(colour_clear),) * 4
+            fbo.depth_mask = bool(depth_clear)
+            fbo.clear(*clear_colour, depth=values["DEPTH_CLEAR_VALUE"], viewport=viewport)
+        dc = self._dc
+        dc.pass_ = p
+        dc.viewport = vp_values
+        dc.lights = [self.lights[n] for n in p.lights]
+        dc.render_target = run.target.definition if run.target else None
+        if p.camera:
+            dc.camera = self.cameras[p.camera]
+            dc.matrices = CameraMatrices(dc.camera.values, vp_values["ABSOLUTE_RATIO"])
+        else:
+            dc.camera = None
+            dc.matrices = _IDENTITY_MATRICES
+        if run.items is None:
+            run.items = self._build_items(p)
+        base = (bool(values["DEPTH_ENABLE"]), values["DEPTH_FUNC"], bool(values["DEPTH_MASK"]))
+        applied = None
+        for item in run.items:
+            state = item.state
+            if state != applied:
+                self._apply_state(fbo, state, base, bool(values["COLOR_ENABLE"]))
+                applied = state
+            for unit, tex, smp in item.textures:
+                tex.use(location=unit)
+                smp.use(location=unit)
+            dc.model = item.model
+            dc.material = item.material
+            for b in item.bindings:
+                b.apply(dc)
+            item.vao.render(item.mode, instances=max(1, p.instances))
+            for unit, _tex, smp in item.textures:
+                smp.clear(location=unit)
+        fbo.depth_mask = True
+        fbo.color_mask = (True,) * 4
+
+    def _apply_state(self, fbo, state: tuple, base: tuple, colour_enable: bool) -> None:
+        import moderngl
+
+        ctx = self.ctx
+        s = dict(zip(STATE_KEYS, state))
+        depth_test = base[0] and s["DEPTH_TEST"]
+        (ctx.enable if depth_test else ctx.disable)(moderngl.DEPTH_TEST)
+        ctx.depth_func = DEPTH_FUNCS[s["DEPTH_FUNC"] or base[1]]
+        fbo.depth_mask = base[2] and s["DEPTH_MASK"]
+        (ctx.enable if s["CULL_FACE"] else ctx.disable)(moderngl.CULL_FACE)
+        ctx.cull_face = s["CULL_TYPE"].lower()
+        if s["BLEND"]:
+            ctx.enable(moderngl.BLEND)
+            factors = {n: getattr(moderngl, n) for n in ("ZERO", "ONE", "SRC_COLOR", "ONE_MINUS_SRC_COLOR",
+                                                          "DST_COLOR", "ONE_MINUS_DST_COLOR", "SRC_ALPHA",
+                                                          "ONE_MINUS_SRC_ALPHA", "DST_ALPHA", "ONE_MINUS_DST_ALPHA")}
+            ctx.blend_func = factors.get(s["BLEND_SRC"], moderngl.ONE), factors.get(s["BLEND_DST"], moderngl.ZERO)
+            ctx.blend_equation = {"ADD": moderngl.FUNC_ADD, "SUBTRACT": moderngl.FUNC_SUBTRACT,
+                                  "REVERSE_SUBTRACT": moderngl.FUNC_REVERSE_SUBTRACT, "MIN": moderngl.MIN,
+                                  "MAX": moderngl.MAX}[s["BLEND_EQUATION"]]
+        else:
+            ctx.disable(moderngl.BLEND)
+        mask = tuple(bool(x) for x in s["COLOR_MASK_B4"])
+        fbo.color_mask = mask if colour_enable else (False,) * 4
+
+    # ------------------------------------------------------------------ draw items
+    def _build_items(self, p: m.Pass) -> list[DrawItem]:
+        import moderngl
+
+        items: list[DrawItem] = []
+        if p.pass_class == "quad":
+            material = self._quad_material(p)
+            sources = [SceneItem(self._quad, np.eye(4), "__Quad")]
+            resolved = [(sources[0], material)]
+        else:
+            resolved = []
+            for scene_name in p.scenes:
+                for si in self.resources.scene(scene_name):
+                    resolved.append((si, self._pass_material(p, si.material)))
+        for si, material in resolved:
+            state_def = self.project.state(material.state) if material.state else None
+            order = state_def.values["ORDER"] if state_def else 0
+            if order < 0:
+                continue  # Nau3D: a negative ORDER is not drawn
+            if material.shader is None:
+                raise ShaderError(f"material '{material.name}' has no shader", material.loc)
+            prog = self.resources.program(material.shader, material.loc)
+            bindings = self._bindings(prog, material)
+            textures = []
+            for tb in material.textures:
+                tex = self.resources.texture(tb.texture, tb.loc)
+                textures.append((tb.unit, tex, self.resources.sampler(tb.sampler)))
+            vao = self.resources.vao(si.mesh, prog)
+            mode = moderngl.LINES if si.mesh.primitive == "LINES" else moderngl.TRIANGLES
+            items.append(DrawItem(vao, bindings, textures, self._state_tuple(state_def), order, si.model,
+                                  material, mode))
+        items.sort(key=lambda it: it.order)  # stable: equal orders keep scene order
+        return items
+
+    def _state_tuple(self, sdef: m.StateDef | None) -> tuple:
+        defaults = {"DEPTH_TEST": True, "DEPTH_FUNC": None, "DEPTH_MASK": True, "CULL_FACE": True,
+                    "CULL_TYPE": "BACK", "BLEND": False, "BLEND_SRC": "ONE", "BLEND_DST": "ZERO",
+                    "BLEND_EQUATION": "ADD", "COLOR_MASK_B4": (True, True, True, True)}
+        if sdef is not None:
+            for key in sdef.explicit:
+                if key in defaults:
+                    defaults[key] = sdef.values[key]
+        return tuple(defaults[k] for k in STATE_KEYS)
+
+    def _bindings(self, prog, material: m.MaterialDef) -> list[Binding]:
+        members = {name: prog[name] for name in prog}
+        uniforms = {n: u for n, u in members.items() if type(u).__name__ == "Uniform"}
+        fed = set()
+        bindings = []
+        errors = []
+        for v in material.values:
+            uniform = uniforms.get(v.uniform)
+            if uniform is None:
+                self._warn(f"valueof '{v.uniform}' feeds no active uniform of shader '{material.shader}' (not "
+                           "declared, or unused and optimised out)", v.loc)
+                continue
+            glsl = glsl_type_name(uniform.gl_type)
+            if uniform.array_length > 1:
+                glsl = glsl  # arrays are fed element 0 onwards from the value's flat data
+            if not accepts(v.dtype, glsl):
+                errors.append(Diagnostic("error", f"uniform '{v.uniform}' is declared {glsl} in shader "
+                                                  f"'{material.shader}', but valueof {v.type}.{v.component} is "
+                                                  f"{v.dtype}", v.loc))
+                continue
+            fed.add(v.uniform)
+            bindings.append(Binding(uniform, make_getter(v, self.project, self), v.dtype, glsl))
+        if errors:
+            raise ShaderError(errors)
+        for name in uniforms:
+            if name not in fed and not name.startswith("gl_"):
+                self._warn(f"uniform '{name}' of shader '{material.shader}' is fed by no <valueof> in material "
+                           f"'{material.name}'; it keeps its default (zero)", material.loc)
+        return bindings
+
+    def _warn(self, message: str, loc: Location | None) -> None:
+        if not any(d.message == message for d in self.diagnostics):
+            self.diagnostics.append(Diagnostic("warning", message, loc))
+
+    # ------------------------------------------------------------------ materials per pass
+    def _own_material(self, name: str) -> m.MaterialDef:
+        """A default-library material: defined, or made from a model's MTL as a copy of __nauDefault."""
+        qname = f"{m.DEFAULT_LIB}::{name}"
+        mat = self.project.material(qname)
+        if mat is not None:
+            return mat
+        lib = self.project.libraries[m.DEFAULT_LIB]
+        mat = lib.materials["__nauDefault"].clone(qname)
+        mtl = self.resources.obj_materials.get(name)
+        if mtl is not None:
+            mat.color.update({"AMBIENT": tuple(mtl.ambient), "DIFFUSE": tuple(mtl.diffuse),
+                              "SPECULAR": tuple(mtl.specular), "EMISSION": tuple(mtl.emission),
+                              "SHININESS": float(mtl.shininess)})
+            if mtl.diffuse_texture:
+                tex_name = f"{name}::map_Kd"
+                lib.textures[tex_name] = m.TextureDef(tex_name, "TEXTURE", {}, None, [],
+                                                      filename=mtl.diffuse_texture, mipmap=True)
+                mat.textures = [m.TextureBinding(0, f"{m.DEFAULT_LIB}::{tex_name}",
+                                                 {"MIN_FILTER": "LINEAR_MIPMAP_LINEAR"}, None)]
+        lib.materials[name] = mat
+        return mat
+
+    def _pass_material(self, p: m.Pass, name: str) -> m.MaterialDef:
+        mapped = None
+        for mp in p.material_maps:
+            if mp.matches(name):
+                mapped = mp.to_material
+        if mapped is not None:
+            return self.project.material(mapped)
+        own = self._own_material(name)
+        injection = None
+        for inj in p.injection_maps:
+            if inj.matches(name):
+                injection = inj
+        if injection is None:
+            return own
+        mat = own.clone(f"{p.full_name}::{name}")
+        if injection.shader_from:
+            src = self.project.material(injection.shader_from)
+            mat.shader, mat.values = src.shader, list(src.values)
+        if injection.state:
+            mat.state = injection.state
+        if injection.color_from:
+            src = self.project.material(injection.color_from)
+            for part in injection.color_parts:
+                mat.color[part] = src.color[part]
+        if injection.textures:
+            units = {t.unit for t in injection.textures}
+            mat.textures = [t for t in mat.textures if t.unit not in units] + list(injection.textures)
+        return mat
+
+    def _quad_material(self, p: m.Pass) -> m.MaterialDef:
+        for mp in reversed(p.material_maps):
+            if mp.matches("__Quad"):
+                return self.project.material(mp.to_material)
+        if p.quad_material:
+            return self.project.material(p.quad_material)
+        quad = self.project.material(f"{m.DEFAULT_LIB}::__Quad")
+        if p.quad_texture:
+            quad = quad.clone(f"{p.full_name}::__Quad")
+            quad.textures = [m.TextureBinding(0, p.quad_texture, {}, p.loc)]
+        else:
+            raise LoadError(f"quad pass '{p.full_name}' has no <texture>, <material> or materialMap from "
+                            "'__Quad': it has nothing to draw", p.loc)
+        return quad
+
+    # ------------------------------------------------------------------ lookups used by uniforms
+    def _pass_viewport(self, p: m.Pass) -> str | None:
+        if p.viewport:
+            return p.viewport
+        if p.camera:
+            return self.cameras[p.camera].values.get("viewport")
+        return None
+
+    def viewport_values(self, name: str | None) -> dict[str, Any]:
+        W, H = self.size
+        if name is None:
+            return {"ORIGIN": (0.0, 0.0), "SIZE": (1.0, 1.0), "ABSOLUTE_ORIGIN": (0.0, 0.0),
+                    "ABSOLUTE_SIZE": (float(W), float(H)), "RATIO": 0.0, "ABSOLUTE_RATIO": W / H, "FULL": True,
+                    "CLEAR_COLOR": (0.0, 0.0, 0.0, 0.0)}
+        vp = self.project.viewports[name]
+        out = dict(vp.values)
+        ox, oy = vp.values["ORIGIN"]
+        sw, sh = vp.values["SIZE"]
+        if vp.values["FULL"]:
+            ox, oy, sw, sh = 0.0, 0.0, 1.0, 1.0
+        ax = ox * W if ox < 1 else ox  # Nau3D: origin below 1 is a fraction of the window
+        ay = oy * H if oy < 1 else oy
+        aw = sw * W if sw <= 1 else sw  # size up to 1 is a fraction
+        ah = sh * H if sh <= 1 else sh
+        if vp.values["RATIO"] > 0:
+            ah = aw / vp.values["RATIO"]
+        aw, ah = max(1.0, round(aw)), max(1.0, round(ah))
+        out.update({"ABSOLUTE_ORIGIN": (float(round(ax)), float(round(ay))), "ABSOLUTE_SIZE": (aw, ah),
+                    "ABSOLUTE_RATIO": aw / ah})
+        return out
+
+    def camera_matrices(self, name: str, viewport: dict) -> CameraMatrices:
+        cam = self.cameras[name]
+        vp = self.viewport_values(cam.values.get("viewport")) if cam.values.get("viewport") else viewport
+        return CameraMatrices(cam.values, vp["ABSOLUTE_RATIO"])
+
+    def no_light_value(self, comp: str, p: m.Pass, vid: int | None):
+        self._warn(f"pass '{p.full_name}' has {len(p.lights)} light(s) but a shader asks for LIGHT id {vid}",
+                   p.loc)
+        return self.project.registry["LIGHT"][comp].default
+
+    def texture_info(self, material: m.MaterialDef, unit: int | None, name: str | None) -> dict:
+        qname = name
+        if qname is None and material is not None:
+            qname = next((t.texture for t in material.textures if t.unit == unit), None)
+        if qname is None:
+            return {}
+        tex = self.resources.texture(qname, None)
+        return {"WIDTH": tex.width, "HEIGHT": tex.height, "DEPTH": 1, "COMPONENT_COUNT": tex.components,
+                "LEVELS": 1, "LAYERS": 1, "SAMPLES": tex.samples}
+
+    def pass_by_full_name(self, name: str) -> m.Pass:
+        return self._passes[name]
+
+    def elapsed_seconds(self) -> float:
+        return time.perf_counter() - self.start_time
+
+    # ------------------------------------------------------------------ reading results
+    def targets(self) -> list[str]:
+        """Names `read` accepts: "output" and every attachment of the render targets in use."""
+        names = [OUTPUT]
+        for tgt in self.resources.targets.values():
+            names += [c[0] for c in tgt.colours] + ([tgt.depth[0]] if tgt.depth else [])
+        return names
+
+    def read(self, name: str = OUTPUT) -> np.ndarray:
+        """An (H, W, C) array, top row first, at the target's native dtype (float targets stay float)."""
+        if name == OUTPUT:
+            if self.plan.final_target != OUTPUT:
+                return self.read(self.plan.final_target)
+            data = self._output.read(components=4, dtype="f1")
+            arr = np.frombuffer(data, dtype=np.uint8).reshape(self.size[1], self.size[0], 4)
+            return arr[::-1].copy()
+        qname = name if "::" in name else self._find_attachment(name)
+        for tgt in self.resources.targets.values():
+            for cname, tex, comps, dtype in tgt.colours:
+                if cname == qname:
+                    raw = tex.read()
+                    arr = np.frombuffer(raw, dtype=NUMPY_DTYPES[dtype]).reshape(tgt.size[1], tgt.size[0], comps)
+                    return arr[::-1].copy()
+            if tgt.depth and tgt.depth[0] == qname:
+                raw = tgt.depth[1].read()
+                arr = np.frombuffer(raw, dtype=np.float32).reshape(tgt.size[1], tgt.size[0], 1)
+                return arr[::-1].copy()
+        owner = self.project.attachment_owner(qname) if qname else None
+        if owner is not None:
+            skipped = [pp for pp in self.plan.passes if qname in pp.writes]
+            why = "; ".join(f"pass '{pp.name}' is skipped: {pp.reason}" for pp in skipped)
+            raise NauscatError(f"'{name}' is not computed in this run ({why}); create the Runtime with "
+                               f"keep=('{qname}',) to compute it")
+        raise NauscatError(f"no render target attachment named '{name}'; available: {', '.join(self.targets())}")
+
+    def _find_attachment(self, short: str) -> str | None:
+        matches = [a.name for lib in self.project.libraries.values() for rt in lib.render_targets.values()
+                   for a in rt.colors + ([rt.depth] if rt.depth else []) if a.name.partition("::")[2] == short]
+        if len(matches) > 1:
+            raise NauscatError(f"'{short}' is ambiguous: {', '.join(matches)}; give the qualified name")
+        return matches[0] if matches else None
+
+    # ------------------------------------------------------------------ window and lifetime
+    def run_window(self) -> None:
+        """Render to the window until it is closed; dragging orbits the first pass camera."""
+        cams = [run.pass_.camera for run in self._runs if run.pass_.camera]
+        while self.window is not None and not self.window.should_close():
+            dx, dy = self.window.take_orbit()
+            if cams and (dx or dy):
+                orbit(self.cameras[cams[0]].values, dx, dy)
+            self.render_frame()
+            self.window.swap()
+
+    def release(self) -> None:
+        self.resources.release()
+        if getattr(self, "_output_textures", None):
+            self._output.release()
+            for t in self._output_textures:
+                t.release()
+            self._output_textures = None
+        if self.window is not None:
+            self.window.close()
+            self.window = None
+        elif self.owns_context and self.ctx is not None:
+            self.ctx.release()
+        self.ctx = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.release()
+
+
+def orbit(values: dict, d_azimuth: float, d_elevation: float) -> None:
+    """Turn a camera about its LOOK_AT_POINT (or the origin), keeping its distance."""
+    centre = np.array(values.get("LOOK_AT_POINT", (0, 0, 0, 1))[:3])
+    pos = np.array(values["POSITION"][:3]) - centre
+    r = np.linalg.norm(pos)
+    if r == 0:
+        return
+    az = math.atan2(pos[0], pos[2]) - d_azimuth
+    el = max(-1.5, min(1.5, math.asin(pos[1] / r) + d_elevation))
+    new = centre + r * np.array([math.cos(el) * math.sin(az), math.sin(el), math.cos(el) * math.cos(az)])
+    values["POSITION"] = (*new, 1.0)
+    view = centre - new
+    values["VIEW"] = (*(view / np.linalg.norm(view)), 0.0)
+
+
+class _Identity:
+    view = projection = projection_view = view_inverse = projection_inverse = np.eye(4)
+    ts05_pvm = np.eye(4)
+    position = np.array([0.0, 0.0, 0.0, 1.0])
+    view_dir = np.array([0.0, 0.0, -1.0, 0.0])
+    up = np.array([0.0, 1.0, 0.0, 0.0])
+    right = np.array([1.0, 0.0, 0.0, 0.0])
+
+
+_IDENTITY_MATRICES = _Identity()

@@ -1,0 +1,178 @@
+"""`<valueof>` bindings: each becomes a small function of the draw context returning uniform bytes.
+
+The registry says what data type a component has; the program says what GLSL type the uniform is;
+the two are checked against each other once, when a draw item is built."""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+
+from ..errors import Diagnostic, ShaderError
+from ..project import model as m
+from ..project.registry import GLSL_TYPES
+from .transforms import CameraMatrices, normal_matrix
+
+GL_TYPE_NAMES = {
+    0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4", 0x1404: "int", 0x8B53: "ivec2",
+    0x8B54: "ivec3", 0x8B55: "ivec4", 0x1405: "uint", 0x8DC6: "uvec2", 0x8DC7: "uvec3", 0x8DC8: "uvec4",
+    0x8B56: "bool", 0x8B57: "bvec2", 0x8B58: "bvec3", 0x8B59: "bvec4", 0x8B5A: "mat2", 0x8B5B: "mat3",
+    0x8B5C: "mat4", 0x140A: "double", 0x8FFC: "dvec2", 0x8FFD: "dvec3", 0x8FFE: "dvec4",
+}
+SAMPLER_TYPES = {0x8B5D, 0x8B5E, 0x8B5F, 0x8B60, 0x8B61, 0x8B62, 0x8B63, 0x8B64, 0x8DC0, 0x8DC1, 0x8DC4,
+                 0x8DC5, 0x8DC9, 0x8DCA, 0x8DCB, 0x8DCC, 0x8DCF, 0x8DD1, 0x8DD2, 0x8DD3, 0x8DD4, 0x8DD7,
+                 0x9108, 0x9109, 0x910A, 0x910B, 0x910C, 0x910D}
+
+
+def glsl_type_name(gl_type: int) -> str:
+    if gl_type in SAMPLER_TYPES:
+        return "sampler"
+    return GL_TYPE_NAMES.get(gl_type, f"GL type 0x{gl_type:04X}")
+
+
+class DrawContext:
+    """What CURRENT means while one object is drawn."""
+
+    __slots__ = ("runtime", "pass_", "camera", "matrices", "model", "material", "viewport", "lights",
+                 "render_target", "_cache")
+
+    def __init__(self):
+        self.runtime = None
+        self.pass_: m.Pass | None = None
+        self.camera: m.Camera | None = None
+        self.matrices: CameraMatrices | None = None
+        self.model = np.eye(4)
+        self.material: m.MaterialDef | None = None
+        self.viewport: dict[str, Any] = {}
+        self.lights: list[m.Light] = []
+        self.render_target: m.RenderTargetDef | None = None
+        self._cache: dict[str, np.ndarray] = {}
+
+    def renderer_matrix(self, name: str) -> np.ndarray:
+        mats = self.matrices
+        if name == "MODEL":
+            return self.model
+        if name == "VIEW":
+            return mats.view
+        if name == "PROJECTION":
+            return mats.projection
+        if name == "PROJECTION_VIEW":
+            return mats.projection_view
+        if name == "VIEW_MODEL":
+            return mats.view @ self.model
+        if name == "PROJECTION_VIEW_MODEL":
+            return mats.projection_view @ self.model
+        if name == "TS05_PVM":
+            return mats.ts05_pvm @ self.model
+        if name == "NORMAL":
+            return normal_matrix(mats.view @ self.model)
+        return np.eye(4)  # TEXTURE
+
+
+def _pack(value: Any, dtype: str, glsl: str) -> bytes:
+    """Uniform bytes for `value` of registry type `dtype` into a GLSL `glsl` uniform."""
+    if isinstance(value, np.ndarray) and value.ndim == 2:
+        return np.ascontiguousarray(value.T, dtype="f4").tobytes()
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    width = {"vec3": 3, "ivec3": 3, "uvec3": 3, "bvec3": 3, "dvec3": 3}.get(glsl)
+    if width is not None and arr.size > width:
+        arr = arr[:width]
+    if glsl.startswith(("int", "ivec", "bool", "bvec", "sampler")):
+        return arr.astype("i4").tobytes()
+    if glsl.startswith(("uint", "uvec")):
+        return arr.astype("u4").tobytes()
+    if glsl.startswith(("double", "dvec")):
+        return arr.astype("f8").tobytes()
+    return arr.astype("f4").tobytes()
+
+
+def accepts(dtype: str, glsl: str) -> bool:
+    if glsl == "sampler":
+        return dtype == "INT"
+    return glsl in GLSL_TYPES.get(dtype, set())
+
+
+Getter = Callable[[DrawContext], Any]
+
+
+def make_getter(v: m.ValueOf, project: m.Project, runtime) -> Getter:
+    """A function of the draw context giving the value this binding names."""
+    t, comp, ctx_name, vid = v.type, v.component, v.context, v.id
+    current = ctx_name == "CURRENT"
+    if t == "RENDERER":
+        if comp in ("PROJECTION", "MODEL", "VIEW", "TEXTURE", "VIEW_MODEL", "PROJECTION_VIEW_MODEL",
+                    "PROJECTION_VIEW", "TS05_PVM", "NORMAL"):
+            return lambda dc: dc.renderer_matrix(comp)
+        if comp == "TEXTURE_COUNT":
+            return lambda dc: len(dc.material.textures) if dc.material else 0
+        if comp == "LIGHT_COUNT":
+            return lambda dc: len(dc.lights)
+        if comp == "FRAME_COUNT":
+            return lambda dc: dc.runtime.frame
+        if comp == "TIMER":
+            return lambda dc: dc.runtime.elapsed_seconds()
+        values = runtime.renderer_values
+        return lambda dc: values[comp]
+    if t == "CAMERA":
+        def camera(dc):
+            return dc.camera if current else runtime.cameras[ctx_name]
+
+        matrix_names = {"VIEW_MATRIX": "view", "PROJECTION_MATRIX": "projection",
+                        "VIEW_INVERSE_MATRIX": "view_inverse", "PROJECTION_INVERSE_MATRIX": "projection_inverse",
+                        "PROJECTION_VIEW_MATRIX": "projection_view", "TS05_PVM_MATRIX": "ts05_pvm",
+                        "NORMALIZED_VIEW": "view_dir", "NORMALIZED_UP": "up", "NORMALIZED_RIGHT": "right"}
+        if comp in matrix_names:
+            attr = matrix_names[comp]
+            if current:
+                return lambda dc: getattr(dc.matrices, attr)
+            return lambda dc: getattr(runtime.camera_matrices(ctx_name, dc.viewport), attr)
+        return lambda dc: camera(dc).values[comp]
+    if t == "LIGHT":
+        if current:
+            def light_value(dc):
+                if vid is None or vid >= len(dc.lights):
+                    return runtime.no_light_value(comp, dc.pass_, vid)
+                return dc.lights[vid].values[comp] if comp != "ID" else vid
+            return light_value
+        return lambda dc: runtime.lights[ctx_name].values[comp]
+    if t == "COLOR":
+        if current:
+            return lambda dc: dc.material.color[comp]
+        return lambda dc: project.material(ctx_name).color[comp]
+    if t == "TEXTURE_BINDING":
+        return lambda dc: vid if vid is not None else 0
+    if t == "TEXTURE":
+        def texture_value(dc):
+            info = runtime.texture_info(dc.material, vid if current else None, None if current else ctx_name)
+            return info.get(comp, 0)
+        return texture_value
+    if t == "VIEWPORT":
+        if current:
+            return lambda dc: dc.viewport[comp]
+        return lambda dc: runtime.viewport_values(ctx_name)[comp]
+    if t == "PASS":
+        if current:
+            return lambda dc: dc.pass_.values[comp]
+        return lambda dc: runtime.pass_by_full_name(ctx_name).values[comp]
+    if t == "RENDER_TARGET":
+        if current:
+            return lambda dc: dc.render_target.values[comp] if dc.render_target else (0, 0)
+        return lambda dc: project.render_target(ctx_name).values[comp]
+    if t == "SCENE":
+        return lambda dc: project.scenes[ctx_name].values[comp]
+    raise ShaderError(Diagnostic("error", f"valueof type {t} is not supported", v.loc))
+
+
+class Binding:
+    """One uniform fed by one valueof."""
+
+    __slots__ = ("uniform", "getter", "dtype", "glsl", "static_bytes")
+
+    def __init__(self, uniform, getter: Getter, dtype: str, glsl: str):
+        self.uniform = uniform
+        self.getter = getter
+        self.dtype = dtype
+        self.glsl = glsl
+
+    def apply(self, dc: DrawContext) -> None:
+        self.uniform.write(_pack(self.getter(dc), self.dtype, self.glsl))
