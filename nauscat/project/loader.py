@@ -33,6 +33,7 @@ def load(path: str, *, lenient: bool = False, strict: bool = False) -> m.Project
 def load_library(path: str, *, lenient: bool = False, strict: bool = False) -> m.MaterialLib:
     """Load one material library on its own (constants and user attributes are then empty)."""
     loader = _Loader(lenient=lenient, strict=strict)
+    loader.standalone = True  # no project: light names and constants it would define are unknown
     loader._load_builtin()
     lib = loader.load_mlib(path, None)
     loader.diag.raise_if_errors()
@@ -92,6 +93,7 @@ class _Loader:
         self.lights: dict[str, m.Light] = {}
         self.project_dir = "."
         self.deferred: list[Callable[[], None]] = []
+        self.standalone = False
 
     # ------------------------------------------------------------------ generic helpers
     def err(self, msg: str, loc: Location | None, demotable: bool = False) -> None:
@@ -679,9 +681,9 @@ class _Loader:
         self.check_attrs(c, required=("name",))
         rt = self.new_object(m.RenderTargetDef, "RENDER_TARGET", c)
         self.read_props(c, self.registry["RENDER_TARGET"], rt, structural=("colors", "depth", "depthStencil"))
-        if "SIZE" not in rt.explicit:
+        if c.find("SIZE") is None:
             self.err(f"render target '{rt.name}' needs a <SIZE width= height=/>", c.loc)
-        else:
+        elif "SIZE" in rt.explicit:
             w, h = rt.values["SIZE"]
             if w <= 0 or h <= 0 or w > MAX_TARGET_SIDE or h > MAX_TARGET_SIDE:
                 self.err(f"render target '{rt.name}' SIZE {w}x{h} is out of range: each side must be in "
@@ -875,7 +877,7 @@ class _Loader:
             self.err(f"valueof '{vo.get('uniform')}' of type {type_name} with context CURRENT needs an id= "
                      "(the pass light number or texture unit)", vo.loc)
             return None
-        if type_name == "LIGHT" and context != "CURRENT" and context not in self.lights:
+        if type_name == "LIGHT" and context != "CURRENT" and context not in self.lights and not self.standalone:
             self.err(f"valueof context '{context}' is not a light; defined lights: "
                      f"{', '.join(self.lights) or '(none)'}", vo.attr_loc("context"))
         if vo.get("block"):
