@@ -135,7 +135,7 @@ class _Loader:
             self.err(f"attribute '{attr}' of <{node.tag}>: {exc}", node.attr_loc(attr))
             return default
 
-    def read_value(self, node: Node, adef: AttrDef, attr_names: dict[int, tuple[str, ...]] | None = None):
+    def read_value(self, node: Node, adef: AttrDef, extra: tuple[str, ...] = ()):
         """Read the value of an attribute child tag, by the attribute's data type (§3.1)."""
         dtype = adef.dtype
         n = DATA_TYPES.get(dtype, 1)
@@ -143,10 +143,10 @@ class _Loader:
             "bool" if dtype.startswith("B") else "float"
         try:
             if dtype == "STRING":
-                self.check_attrs(node, required=("name",), allowed=("fromLibrary",))
+                self.check_attrs(node, required=("name",), allowed=("fromLibrary",) + extra)
                 return node.get("name")
             if dtype == "ENUM":
-                self.check_attrs(node, required=("value",), ignored=("mipmap",))
+                self.check_attrs(node, required=("value",), allowed=extra, ignored=("mipmap",))
                 raw = node.get("value")
                 if raw is None:
                     return None
@@ -156,11 +156,11 @@ class _Loader:
                     return None
                 return raw
             if n == 1:
-                self.check_attrs(node, required=("value",))
+                self.check_attrs(node, required=("value",), allowed=extra)
                 kind = {"FLOAT": "float", "DOUBLE": "float", "INT": "int", "UINT": "uint", "BOOL": "bool"}[dtype]
                 value = self.number(node, "value", kind)
             else:
-                value = self._read_vector(node, dtype, n, scalar_kind)
+                value = self._read_vector(node, dtype, n, scalar_kind, extra)
             if value is None:
                 return None
             self._range_check(node, adef, value)
@@ -169,15 +169,15 @@ class _Loader:
             self.err(str(exc), node.loc)
             return None
 
-    def _read_vector(self, node: Node, dtype: str, n: int, kind: str):
+    def _read_vector(self, node: Node, dtype: str, n: int, kind: str, extra: tuple[str, ...] = ()):
         if n == 2:
             names = ("width", "height") if "width" in node.attrs or "height" in node.attrs else ("x", "y")
-            self.check_attrs(node, required=names)
+            self.check_attrs(node, required=names, allowed=extra)
             parts = [self.number(node, a, kind) for a in names]
         elif dtype == "VEC4":
             # x|r, y|g, z|b required; w|a optional and 0 when omitted (Nau3D's rule)
             groups = (("x", "r"), ("y", "g"), ("z", "b"), ("w", "a"))
-            self.check_attrs(node, allowed=[a for g in groups for a in g])
+            self.check_attrs(node, allowed=[a for g in groups for a in g] + list(extra))
             parts = []
             for idx, group in enumerate(groups):
                 present = [a for a in group if a in node.attrs]
@@ -190,7 +190,7 @@ class _Loader:
                 parts.append(self.number(node, present[0], kind))
         else:
             names = ("x", "y", "z", "w")[:n]
-            self.check_attrs(node, required=names)
+            self.check_attrs(node, required=names, allowed=extra)
             parts = [self.number(node, a, kind) for a in names]
         if any(p is None for p in parts):
             return None
@@ -449,7 +449,7 @@ class _Loader:
             return
         adef = AttrDef(name, dtype, user=True)
         has_value = any(a in c.attrs for a in ("value", "x", "y", "z", "w"))
-        default = self.read_value(c, adef) if has_value else None
+        default = self.read_value(c, adef, extra=("type", "name", "data", "context")) if has_value else None
         if default is None:
             n = DATA_TYPES[dtype]
             zero = False if dtype.startswith("B") else 0 if dtype[0] in "IU" else 0.0
