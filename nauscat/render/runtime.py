@@ -166,6 +166,7 @@ class Runtime:
             # glClear honours the write masks: mask out what this pass does not clear
             fbo.color_mask = (bool(colour_clear),) * 4
             fbo.depth_mask = bool(depth_clear)
+            fbo.use()  # moderngl applies write masks when the framebuffer is bound
             fbo.clear(*clear_colour, depth=values["DEPTH_CLEAR_VALUE"], viewport=viewport)
         dc = self._dc
         dc.pass_ = p
@@ -224,6 +225,7 @@ class Runtime:
             ctx.disable(moderngl.BLEND)
         mask = tuple(bool(x) for x in s["COLOR_MASK_B4"])
         fbo.color_mask = mask if colour_enable else (False,) * 4
+        fbo.use()  # moderngl applies write masks when the framebuffer is bound
 
     # ------------------------------------------------------------------ draw items
     def _build_items(self, p: m.Pass) -> list[DrawItem]:
@@ -481,6 +483,11 @@ class Runtime:
             self.window.swap()
 
     def release(self) -> None:
+        if self.ctx is None:
+            return
+        if self.window is None and not self.owns_context:
+            # a shared context must not keep a deleted framebuffer bound: moderngl rebinds it later
+            self.ctx.detect_framebuffer(0).use()
         self.resources.release()
         if getattr(self, "_output_textures", None):
             self._output.release()

@@ -1,0 +1,51 @@
+"""Shared fixtures: one real EGL context for the render tests, and a writer for small projects."""
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def gl_ctx():
+    """A real llvmpipe (or GPU) context through EGL. Render tests are never mocked."""
+    from nauscat.render.context import create_standalone
+
+    ctx = create_standalone()
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture
+def write_files(tmp_path):
+    """write_files({"p.xml": "...", "shaders/a.frag": "..."}) -> tmp_path (texts are dedented)."""
+
+    def write(files: dict[str, str]) -> Path:
+        for name, text in files.items():
+            path = tmp_path / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(textwrap.dedent(text).lstrip("\n"))
+        return tmp_path
+
+    return write
+
+
+@pytest.fixture
+def runtime_factory(gl_ctx):
+    """Runtimes sharing the session context; each is released (and ctx.error checked) at teardown."""
+    from nauscat.render.runtime import Runtime
+
+    made = []
+
+    def make(project, **kw):
+        rt = Runtime(project, ctx=gl_ctx, **kw)
+        made.append(rt)
+        return rt
+
+    yield make
+    for rt in made:
+        rt.release()
+    assert gl_ctx.error == "GL_NO_ERROR"
