@@ -182,20 +182,24 @@ def cmd_render(args) -> int:
     if args.pipeline and args.pipeline not in [p.name for p in project.pipelines]:
         names = ", ".join(p.name for p in project.pipelines)
         raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}")
-    keep = (args.target,) if args.target else ()
+    keep = ()
+    if args.target:
+        try:
+            target = project.find_attachment(args.target)
+        except KeyError as exc:
+            raise NauscatError(str(exc.args[0])) from None
+        if target is None:
+            raise NauscatError(f"--target '{args.target}' is not a render-target attachment; attachments: "
+                               f"{', '.join(project.attachments()) or '(none)'}")
+        keep = (target,)
     runtime = Runtime(project, size=args.size, backend="window" if args.window else "egl",
-                      pipeline=args.pipeline, keep=keep if keep and "::" in keep[0] else ())
+                      pipeline=args.pipeline, keep=keep)
     try:
-        if args.target and "::" not in args.target:
-            qualified = runtime._find_attachment(args.target)
-            if qualified and qualified not in runtime.targets():
-                runtime.release()
-                runtime = Runtime(project, size=args.size, pipeline=args.pipeline, keep=(qualified,))
         if args.window:
             runtime.run_window()
         runtime.render(args.frames)
         if args.output:
-            image = runtime.read(args.target or "output")
+            image = runtime.read(keep[0] if keep else "output")
             write_png_atomic(args.output, to_display(image))
         _print_diagnostics(project.diagnostics + runtime.diagnostics)
         renderer = runtime.ctx.info["GL_RENDERER"]

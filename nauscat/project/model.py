@@ -268,6 +268,29 @@ class Project:
     def render_target(self, qname: str) -> RenderTargetDef | None:
         return self._lib_item(qname, "render_targets")
 
+    def attachments(self) -> list[str]:
+        """Qualified names of every render-target attachment in every library."""
+        return [a.name for lib in self.libraries.values() for rt in lib.render_targets.values()
+                for a in rt.colors + ([rt.depth] if rt.depth else [])]
+
+    def find_attachment(self, name: str) -> str | None:
+        """The qualified attachment for a short or qualified name; None when there is none.
+        Raises KeyError listing the candidates when a short name is ambiguous."""
+        names = self.attachments()
+        if "::" in name:
+            return name if name in names else None
+        matches = [n for n in names if n.partition("::")[2] == name]
+        if len(matches) > 1:
+            raise KeyError(f"'{name}' is ambiguous: {', '.join(matches)}; give the qualified name")
+        return matches[0] if matches else None
+
+    def effective_viewport(self, p: "Pass") -> str | None:
+        """The viewport a pass draws into when it has no render target: its own, else its camera's."""
+        if p.viewport:
+            return p.viewport
+        cam = self.cameras.get(p.camera) if p.camera else None
+        return cam.values.get("viewport") if cam else None
+
     def attachment_owner(self, texture_qname: str) -> tuple[RenderTargetDef, Attachment] | None:
         """The render target whose attachment is this texture, if any."""
         lib = self.libraries.get(texture_qname.partition("::")[0])

@@ -99,7 +99,7 @@ def make_plan(project: m.Project, pipeline: str | None = None, keep: tuple[str, 
         final = last.writes[0] if last.writes else OUTPUT
         keep_set.add(final)
     for pp in output_writers:
-        hidden_by = _overdrawn_by(pp, runnable)
+        hidden_by = _overdrawn_by(project, pp, runnable)
         if hidden_by is not None:
             pp.reason = (f"its output is cleared and redrawn by pass '{hidden_by.name}' every frame before anyone "
                          "sees it")
@@ -131,7 +131,7 @@ def make_plan(project: m.Project, pipeline: str | None = None, keep: tuple[str, 
     return Plan(pl, plans, final)
 
 
-def _overdrawn_by(pp: PassPlan, runnable: list[PassPlan]) -> PassPlan | None:
+def _overdrawn_by(project: m.Project, pp: PassPlan, runnable: list[PassPlan]) -> PassPlan | None:
     """A later always-running output pass that clears colour over the same viewport hides this one."""
     later = runnable[runnable.index(pp) + 1:]
     for q in later:
@@ -139,7 +139,7 @@ def _overdrawn_by(pp: PassPlan, runnable: list[PassPlan]) -> PassPlan | None:
             continue
         p, qp = pp.pass_, q.pass_
         if (qp.mode == "RUN_ALWAYS" and qp.values["COLOR_CLEAR"] and qp.values["DEPTH_CLEAR"]
-                and qp.viewport == p.viewport and p.mode in ("RUN_ALWAYS", "RUN_ONCE", "SKIP_FIRST_FRAME",
+                and project.effective_viewport(qp) == project.effective_viewport(p) and p.mode in ("RUN_ALWAYS", "RUN_ONCE", "SKIP_FIRST_FRAME",
                                                              "RUN_EVEN", "RUN_ODD")):
             return q
         return None

@@ -445,7 +445,10 @@ class Runtime:
             data = self._output.read(components=4, dtype="f1")
             arr = np.frombuffer(data, dtype=np.uint8).reshape(self.size[1], self.size[0], 4)
             return arr[::-1].copy()
-        qname = name if "::" in name else self._find_attachment(name)
+        try:
+            qname = self.project.find_attachment(name)
+        except KeyError as exc:
+            raise NauscatError(str(exc.args[0])) from None
         for tgt in self.resources.targets.values():
             for cname, tex, comps, dtype in tgt.colours:
                 if cname == qname:
@@ -463,13 +466,6 @@ class Runtime:
             raise NauscatError(f"'{name}' is not computed in this run ({why}); create the Runtime with "
                                f"keep=('{qname}',) to compute it")
         raise NauscatError(f"no render target attachment named '{name}'; available: {', '.join(self.targets())}")
-
-    def _find_attachment(self, short: str) -> str | None:
-        matches = [a.name for lib in self.project.libraries.values() for rt in lib.render_targets.values()
-                   for a in rt.colors + ([rt.depth] if rt.depth else []) if a.name.partition("::")[2] == short]
-        if len(matches) > 1:
-            raise NauscatError(f"'{short}' is ambiguous: {', '.join(matches)}; give the qualified name")
-        return matches[0] if matches else None
 
     # ------------------------------------------------------------------ window and lifetime
     def run_window(self) -> None:
