@@ -164,7 +164,7 @@ class Runtime:
         colour_clear, depth_clear = values["COLOR_CLEAR"], values["DEPTH_CLEAR"]
         if colour_clear or depth_clear:
             # glClear honours the write masks: mask out what this pass does not clear
-            fbo.color_mask = (bool(colour_clear),) * 4
+            _colour_mask(fbo, (bool(colour_clear),) * 4)
             fbo.depth_mask = bool(depth_clear)
             fbo.use()  # moderngl applies write masks when the framebuffer is bound
             fbo.clear(*clear_colour, depth=values["DEPTH_CLEAR_VALUE"], viewport=viewport)
@@ -199,7 +199,7 @@ class Runtime:
             for unit, _tex, smp in item.textures:
                 smp.clear(location=unit)
         fbo.depth_mask = True
-        fbo.color_mask = (True,) * 4
+        _colour_mask(fbo, (True,) * 4)
 
     def _apply_state(self, fbo, state: tuple, base: tuple, colour_enable: bool) -> None:
         import moderngl
@@ -224,7 +224,7 @@ class Runtime:
         else:
             ctx.disable(moderngl.BLEND)
         mask = tuple(bool(x) for x in s["COLOR_MASK_B4"])
-        fbo.color_mask = mask if colour_enable else (False,) * 4
+        _colour_mask(fbo, mask if colour_enable else (False,) * 4)
         fbo.use()  # moderngl applies write masks when the framebuffer is bound
 
     # ------------------------------------------------------------------ draw items
@@ -502,6 +502,16 @@ class Runtime:
 
     def __exit__(self, *exc):
         self.release()
+
+
+def _colour_mask(fbo, mask: tuple) -> None:
+    """moderngl wants one 4-tuple per colour attachment when there are several; a depth-only
+    target has no colour mask at all (a window's detected framebuffer lists no attachments)."""
+    n = len(fbo.color_attachments)
+    if n > 1:
+        fbo.color_mask = (mask,) * n
+    elif n == 1 or fbo.depth_attachment is None:
+        fbo.color_mask = mask
 
 
 def orbit(values: dict, d_azimuth: float, d_elevation: float) -> None:
