@@ -35,28 +35,43 @@ def _positive(text: str) -> int:
     return n
 
 
+def _define(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not NAME=NUMBER") from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="nauscat", description="Run Nau3D-style XML projects headless on moderngl.")
     parser.add_argument("--version", action="store_true", help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     r = sub.add_parser("render", help="render a project to a PNG (headless by default)")
+    r.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE",
+                   help="override a <constant> of the project (repeatable)")
     r.add_argument("project", help="the project .xml file")
     r.add_argument("-o", "--output", help="PNG file to write (required unless --window)")
     r.add_argument("--size", type=_size, help="output size WIDTHxHEIGHT (default: the project's)")
     r.add_argument("--frames", type=_positive, default=1, help="frames to render before reading (default 1)")
     r.add_argument("--pipeline", help="pipeline to run (default: the project's active one)")
-    r.add_argument("--window", action="store_true", help="open a glfw window; drag to orbit the camera")
+    r.add_argument("--window", action="store_true",
+                   help="open a glfw window; drag to orbit the camera (with -o: close after --frames frames)")
     r.add_argument("--lenient", action="store_true", help="report unknown tags and missing files as warnings")
     r.add_argument("--strict", action="store_true", help="require well-formed XML")
     r.add_argument("--target", help="write this render-target attachment instead of the output")
 
     v = sub.add_parser("validate", help="load and check a project without OpenGL")
+    v.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE",
+                   help="override a <constant> of the project (repeatable)")
     v.add_argument("project")
     v.add_argument("--lenient", action="store_true", help="report unknown tags and missing files as warnings")
     v.add_argument("--strict", action="store_true", help="require well-formed XML")
 
     p = sub.add_parser("plan", help="print which passes run, what each reads and writes, and what is skipped")
+    p.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE",
+                   help="override a <constant> of the project (repeatable)")
     p.add_argument("project")
     p.add_argument("--pipeline")
     p.add_argument("--lenient", action="store_true")
@@ -108,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
 def cmd_validate(args) -> int:
     from .project.loader import load
 
-    project = load(args.project, lenient=args.lenient, strict=args.strict)
+    project = load(args.project, lenient=args.lenient, strict=args.strict, defines=dict(args.define))
     _print_diagnostics(project.diagnostics)
     passes = sum(len(p.passes) for p in project.pipelines)
     print(f"{args.project}: ok — project '{project.name}', {len(project.pipelines)} pipeline(s), {passes} pass(es), "
@@ -121,7 +136,7 @@ def cmd_plan(args) -> int:
     from .project.loader import load
     from .project.plan import make_plan
 
-    project = load(args.project, lenient=args.lenient)
+    project = load(args.project, lenient=args.lenient, defines=dict(args.define))
     _print_diagnostics(project.diagnostics)
     try:
         plan = make_plan(project, args.pipeline)
@@ -178,7 +193,7 @@ def cmd_render(args) -> int:
     if args.output and not args.output.lower().endswith(".png"):
         raise NauscatError(f"output '{args.output}' must be a .png file")
     t0 = time.perf_counter()
-    project = load(args.project, lenient=args.lenient, strict=args.strict)
+    project = load(args.project, lenient=args.lenient, strict=args.strict, defines=dict(args.define))
     if args.pipeline and args.pipeline not in [p.name for p in project.pipelines]:
         names = ", ".join(p.name for p in project.pipelines)
         raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}")
@@ -196,8 +211,10 @@ def cmd_render(args) -> int:
                       pipeline=args.pipeline, keep=keep)
     try:
         if args.window:
-            runtime.run_window()
-        runtime.render(args.frames)
+            # with -o: show --frames frames, then save what the window shows; without: until closed
+            runtime.run_window(args.frames if args.output else None)
+        else:
+            runtime.render(args.frames)
         if args.output:
             image = runtime.read(keep[0] if keep else "output")
             write_png_atomic(args.output, to_display(image))

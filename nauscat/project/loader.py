@@ -25,9 +25,15 @@ MODEL_FORMATS_KNOWN = (".3ds", ".dae", ".fbx", ".blend", ".ply", ".lwo", ".stl",
 MAX_TARGET_SIDE = 16384  # GL_MAX_TEXTURE_SIZE on llvmpipe; the runtime re-checks against the context
 
 
-def load(path: str, *, lenient: bool = False, strict: bool = False) -> m.Project:
-    """Load a project. Raises LoadError listing every error found (warnings ride along)."""
-    return _Loader(lenient=lenient, strict=strict).load_project(path)
+def load(path: str, *, lenient: bool = False, strict: bool = False,
+         defines: dict[str, float] | None = None) -> m.Project:
+    """Load a project. Raises LoadError listing every error found (warnings ride along).
+
+    `defines` overrides the project's `<constants>` (like `-D NAME=VALUE` on the command line);
+    naming a constant the project does not define is an error."""
+    loader = _Loader(lenient=lenient, strict=strict)
+    loader.defines = dict(defines or {})
+    return loader.load_project(path)
 
 
 def load_library(path: str, *, lenient: bool = False, strict: bool = False) -> m.MaterialLib:
@@ -94,6 +100,7 @@ class _Loader:
         self.project_dir = "."
         self.deferred: list[Callable[[], None]] = []
         self.standalone = False
+        self.defines: dict[str, float] = {}
 
     # ------------------------------------------------------------------ generic helpers
     def err(self, msg: str, loc: Location | None, demotable: bool = False) -> None:
@@ -333,6 +340,12 @@ class _Loader:
                 value = self.number(c, "value", "float")
                 if value is not None and c.get("name"):
                     self.constants[c.get("name")] = value
+        for name, value in self.defines.items():
+            if name not in self.constants:
+                self.err(f"-D {name}: the project defines no constant '{name}'; constants: "
+                         f"{', '.join(sorted(self.constants)) or '(none)'}", assets.loc)
+            else:
+                self.constants[name] = float(value)
         for section in each("stringAliases"):
             self.diag.warning("<stringAliases> has no effect (Nau3D never loads it either)", section.loc)
         for section in each("attributes"):

@@ -468,14 +468,20 @@ class Runtime:
         raise NauscatError(f"no render target attachment named '{name}'; available: {', '.join(self.targets())}")
 
     # ------------------------------------------------------------------ window and lifetime
-    def run_window(self) -> None:
-        """Render to the window until it is closed; dragging orbits the first pass camera."""
+    def run_window(self, max_frames: int | None = None) -> None:
+        """Render to the window until it is closed (or `max_frames` frames); dragging orbits the
+        first pass camera."""
         cams = [run.pass_.camera for run in self._runs if run.pass_.camera]
+        start = self.frame
         while self.window is not None and not self.window.should_close():
+            if max_frames is not None and self.frame - start >= max_frames:
+                break
             dx, dy = self.window.take_orbit()
             if cams and (dx or dy):
                 orbit(self.cameras[cams[0]].values, dx, dy)
             self.render_frame()
+            if max_frames is not None and self.frame - start >= max_frames:
+                break  # keep the back buffer readable for the caller
             self.window.swap()
 
     def release(self) -> None:
@@ -507,7 +513,7 @@ class Runtime:
 def _colour_mask(fbo, mask: tuple) -> None:
     """moderngl wants one 4-tuple per colour attachment when there are several; a depth-only
     target has no colour mask at all (a window's detected framebuffer lists no attachments)."""
-    n = len(fbo.color_attachments)
+    n = len(fbo.color_attachments or ())
     if n > 1:
         fbo.color_mask = (mask,) * n
     elif n == 1 or fbo.depth_attachment is None:
