@@ -216,17 +216,12 @@ PATH_DISAGREEMENTS = {
 }
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: xmlread._read_with_lxml and _Tokenizer build different Node trees "
-                                       "for some well-formed input (see PATH_DISAGREEMENTS)")
 @pytest.mark.parametrize("case", sorted(PATH_DISAGREEMENTS))
 def test_paths_agree_on_tricky_well_formed_input(case):
     raw = PATH_DISAGREEMENTS[case].encode("utf-8")
     assert read_bytes(raw, PATH).same_as(read_bytes(raw, PATH, force_tolerant=True))
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: read_bytes always decodes as UTF-8, ignoring encoding= in the XML "
-                                       "declaration, so the tolerant path turns Latin-1 bytes into U+FFFD while "
-                                       "the lxml path decodes them")
 def test_declared_latin1_encoding_is_honoured_by_both_paths():
     raw = b'<?xml version="1.0" encoding="ISO-8859-1"?>\n<a v="Cam\xf5es"><b/></a>\n'
     assert read_bytes(raw, PATH).attrs == {"v": "Cam\u00f5es"}
@@ -410,18 +405,10 @@ ATTACKS = {
     "external-dtd": _external_dtd,
 }
 
-_STRICT_BUG = pytest.mark.xfail(
-    strict=True,
-    reason="BUG: xmlread._strict_error runs lxml over a document with a DTD before refusing the DTD, so libxml2 "
-           "substitutes entities in attribute values and its own error ('Maximum entity amplification factor "
-           "exceeded' / 'Attribute references external entity') replaces nauscat's DTD refusal")
-
-
 def _attack_params():
     for attack in sorted(ATTACKS):
         for strict in (False, True):
-            marks = [_STRICT_BUG] if strict and attack in ("billion-laughs", "external-entity-in-attribute") else []
-            yield pytest.param(attack, strict, id=f"{attack}-{'strict' if strict else 'default'}", marks=marks)
+            yield pytest.param(attack, strict, id=f"{attack}-{'strict' if strict else 'default'}")
 
 
 @pytest.mark.parametrize("attack,strict", list(_attack_params()))
@@ -457,8 +444,6 @@ def test_project_load_refuses_dtd_fast(tmp_path):
     assert d.location.line_col == (2, 1)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: xmlread._strict_error searches the whole text with _DTD, so a "
-                                       "'<!DOCTYPE' inside a comment makes a well-formed file fail in strict mode")
 def test_strict_accepts_doctype_word_inside_a_comment():
     text = '<!-- copy of <!DOCTYPE html> from somewhere -->\n<project name="p"/>\n'
     assert default(text).attrs == {"name": "p"}  # the tolerant default already accepts it
@@ -476,8 +461,6 @@ def test_strict_refuses_tinyxml_style_file_with_line_number():
     assert str(d).startswith(f"{PATH}:4:16: error: not well-formed XML")
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: xmlread._strict_error parses raw.lstrip(), so lxml's line numbers are "
-                                       "off by the number of blank lines stripped before <?xml")
 def test_strict_line_numbers_count_leading_blank_lines():
     text = '\n\n<?xml version="1.0"?>\n<project name="x">\n\t<assets>\n\t\t<camera name=Cam>\n</assets></project>\n'
     d = single_error(text, strict=True)

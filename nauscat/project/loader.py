@@ -579,7 +579,9 @@ class _Loader:
         if ext not in MODEL_FORMATS_SUPPORTED:
             known = "a format nauscat does not read" if ext in MODEL_FORMATS_KNOWN else "an unknown format"
             self.err(f"model '{rel}' is {known} ('{ext or 'no extension'}'); nauscat reads: "
-                     f"{', '.join(MODEL_FORMATS_SUPPORTED)}", node.attr_loc(attr))
+                     f"{', '.join(MODEL_FORMATS_SUPPORTED)}" + (" (lenient: it will not be drawn)"
+                                                               if self.diag.lenient else ""),
+                     node.attr_loc(attr), demotable=True)
             return
         path = self.find_file(self.project_dir, rel, node, attr, "model file")
         if path:
@@ -682,8 +684,8 @@ class _Loader:
                     lib.materials[mat.name.partition("::")[2]] = mat
         return lib
 
-    def _items(self, section: Node, tag: str):
-        self.check_attrs(section)
+    def _items(self, section: Node, tag: str, allowed=()):
+        self.check_attrs(section, allowed=allowed)
         for c in section.children:
             if c.tag != tag:
                 self.unknown_child(c, section, [tag])
@@ -939,17 +941,16 @@ class _Loader:
 
     # ------------------------------------------------------------------ pipelines
     def load_pipelines(self, node: Node) -> tuple[list[m.Pipeline], str]:
-        self.check_attrs(node, allowed=("default", "mode"))
         if node.get("mode", "RUN_DEFAULT") not in ("RUN_DEFAULT", "RUN_ALL"):
             self.err(f"pipelines mode '{node.get('mode')}' is not allowed; valid: RUN_DEFAULT, RUN_ALL",
                      node.attr_loc("mode"))
         pipelines = []
-        for c in self._items(node, "pipeline"):
+        for c in self._items(node, "pipeline", allowed=("default", "mode")):
             self.check_attrs(c, required=("name",), allowed=("defaultCamera", "frameCount"), ignored=("default",))
             passes = []
             for child in c.children:
                 if child.tag == "pass":
-                    p = self.load_pass(child, c.get("name", ""))
+                    p = self.load_pass(child, c.get("name", ""), c.get("defaultCamera"))
                     if p:
                         passes.append(p)
                 elif child.tag in ("preScript", "testScript", "postScript"):
@@ -977,7 +978,7 @@ class _Loader:
                  "material", "materials", "viewport", "viewports", "renderTarget", "lights", "injectionMaps",
                  "materialMaps")
 
-    def load_pass(self, c: Node, pipeline: str) -> m.Pass | None:
+    def load_pass(self, c: Node, pipeline: str, default_camera: str | None = None) -> m.Pass | None:
         self.check_attrs(c, required=("name",), allowed=("class",), ignored=("axis",))
         cls = c.get("class", "default")
         if cls not in PASS_CLASSES_SUPPORTED:
@@ -1093,10 +1094,13 @@ class _Loader:
                     inj = self.load_injection(mp)
                     if inj:
                         p.injection_maps.append(inj)
+        if cls == "default" and not p.camera and default_camera:
+            p.camera = default_camera  # the pipeline's defaultCamera stands in, as in Nau3D
         if cls == "default" and not p.scenes:
-            self.err(f"pass '{p.name}' draws no scenes: add <scenes><scene name=../></scenes>", c.loc)
-        if cls == "default" and not p.camera:
-            self.err(f"pass '{p.name}' needs a <camera name=../>", c.loc)
+            self.err(f"pass '{p.name}' draws no scenes: add <scenes><scene name=../></scenes>", c.loc,
+                     demotable=True)
+        elif cls == "default" and not p.camera:
+            self.err(f"pass '{p.name}' needs a <camera name=../> (or a defaultCamera= on its pipeline)", c.loc)
         return p
 
     def load_injection(self, mp: Node) -> m.InjectionMap | None:

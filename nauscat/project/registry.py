@@ -126,8 +126,8 @@ def _base_registry() -> dict[str, AttrSet]:
               "PROJECTION_VIEW_MATRIX", "TS05_PVM_MATRIX"):
         cam.add(n, "MAT4", None, readonly=True)
     cam.add("FOV", "FLOAT", 60.0, min=0.1, max=179.0)
-    cam.add("NEAR", "FLOAT", 1.0, min=0.0)
-    cam.add("FAR", "FLOAT", 10000.0, min=0.0)
+    cam.add("NEAR", "FLOAT", 1.0)  # no range: ortho cameras legitimately use negative planes
+    cam.add("FAR", "FLOAT", 10000.0)
     cam.add("LEFT", "FLOAT", -1.0)
     cam.add("RIGHT", "FLOAT", 1.0)
     cam.add("TOP", "FLOAT", 1.0)

@@ -89,19 +89,36 @@ def read_file(path: str, *, strict: bool = False) -> Node:
     return read_bytes(raw, path, strict=strict)
 
 
+_DECLARED_ENCODING = re.compile(rb"""^\s*<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._\-]+)["']""")
+
+
+def _decode(raw: bytes) -> str:
+    """UTF-8 unless the XML declaration names another encoding Python knows."""
+    m = _DECLARED_ENCODING.match(raw[:200])
+    if m:
+        try:
+            return raw.decode(m.group(1).decode("ascii"), errors="replace")
+        except LookupError:
+            pass
+    return raw.decode("utf-8", errors="replace")
+
+
 def read_bytes(raw: bytes, path: str, *, strict: bool = False, force_tolerant: bool = False) -> Node:
     if raw.startswith(b"\xef\xbb\xbf"):
         raw = raw[3:]
-    text = raw.decode("utf-8", errors="replace")
+    text = _decode(raw)
     source = SourceText(path, text)
     if "\x00" in text:
         raise LoadError("file contains NUL bytes: not an XML text file", Location(source, text.index("\x00")))
+    if strict:
+        # our tokenizer first: it refuses DTDs (outside comments) before any parser could expand them
+        tree = _Tokenizer(source).parse()
+        _strict_check(raw, source)
+        return tree
     if not force_tolerant and not _DTD.search(text):
         root = _read_with_lxml(raw, source)
         if root is not None:
             return root
-    if strict:
-        _strict_error(raw, source)
     return _Tokenizer(source).parse()
 
 
@@ -123,6 +140,7 @@ def _read_with_lxml(raw: bytes, source: SourceText) -> Node | None:
         return None
     text = source.text
     cursor = 0
+    scanner = _Tokenizer(source)
     root_el = tree.getroot()
     # comments and processing instructions before the root can contain '<tag', so walk them too
     for sibling in reversed(list(root_el.itersiblings(preceding=True))):
@@ -136,12 +154,11 @@ def _read_with_lxml(raw: bytes, source: SourceText) -> Node | None:
         pos = _find_tag(text, tag, cursor)
         if pos < 0:
             return None
-        node = Node(tag, source, pos + 1)
-        end = _tag_end(text, pos)
-        for name, value in el.attrib.items():
-            m = re.compile(r"[\s,]" + re.escape(name) + r"\s*=").search(text, pos, end)
-            node.attrs[name] = value
-            node.attr_offsets[name] = (m.start() + 1) if m else pos + 1
+        # lxml vouches for the structure; attributes are re-read raw at this position, as TinyXML
+        # keeps them (no whitespace normalisation, prefixes as written)
+        node, _end, _closed = scanner._element(pos)
+        if len(node.attrs) != len(el.attrib):
+            return None
         cursor = pos + 1 + len(tag)
         for child in el:
             if isinstance(child.tag, str):
@@ -184,33 +201,18 @@ def _find_tag(text: str, tag: str, cursor: int) -> int:
         return m.start()
 
 
-def _tag_end(text: str, pos: int) -> int:
-    quote = None
-    for i in range(pos, len(text)):
-        ch = text[i]
-        if quote:
-            if ch == quote:
-                quote = None
-        elif ch in "\"'":
-            quote = ch
-        elif ch == ">":
-            return i
-    return len(text)
-
-
-def _strict_error(raw: bytes, source: SourceText) -> None:
+def _strict_check(raw: bytes, source: SourceText) -> None:
+    """--strict: the file must be well-formed XML (our tokenizer has already refused DTDs)."""
     from lxml import etree
 
+    stripped = raw.lstrip()
+    skipped_lines = raw[: len(raw) - len(stripped)].count(b"\n")  # keep lxml's line numbers true
     try:
-        etree.fromstring(raw.lstrip(), _lxml_parser())
+        etree.fromstring(stripped, _lxml_parser())
     except etree.XMLSyntaxError as exc:
         line, col = exc.position if exc.position else (1, 1)
         raise LoadError(f"not well-formed XML (--strict): {exc.msg}",
-                        Location.at(source.path, line, col)) from None
-    if _DTD.search(source.text):
-        m = _DTD.search(source.text)
-        raise LoadError("DTD and entity declarations are refused: nauscat never expands entities",
-                        Location(source, m.start()))
+                        Location.at(source.path, line + skipped_lines, col)) from None
 
 
 # ------------------------------------------------------------------------------ tolerant tokenizer

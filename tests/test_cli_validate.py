@@ -1,0 +1,233 @@
+"""`nauscat validate` and `nauscat plan`: exit codes, compiler-style diagnostics, no tracebacks (no OpenGL)."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from nauscat.cli import main
+
+GOOD = """<?xml version="1.0"?>
+<project name="Tiny" width="320" height="240">
+ <assets>
+  <scenes>
+   <scene name="S"><geometry name="box" type="BOX"/></scene>
+  </scenes>
+  <viewports><viewport name="VP"><CLEAR_COLOR r="0.1" g="0.2" b="0.3"/></viewport></viewports>
+  <cameras>
+   <camera name="Cam">
+    <viewport name="VP"/>
+    <POSITION x="0" y="0" z="5"/>
+    <LOOK_AT_POINT x="0" y="0" z="0"/>
+   </camera>
+  </cameras>
+  <lights><light name="Sun"><DIRECTION x="0" y="-1" z="-1"/></light></lights>
+ </assets>
+ <pipelines>
+  <pipeline name="main">
+   <pass class="default" name="draw">
+    <scenes><scene name="S"/></scenes>
+    <camera name="Cam"/>
+    <lights><light name="Sun"/></lights>
+   </pass>
+  </pipeline>
+ </pipelines>
+</project>
+"""
+
+BAD_LINES = GOOD.replace('<viewport name="VP"/>', '<viewport name="VP"/>\n    <FOV value="500"/>\n    <TYPE value="FISH"/>')
+
+RTS = """<?xml version="1.0"?>
+<materialLib name="L">
+ <renderTargets>
+  <renderTarget name="rtA">
+   <SIZE width="64" height="64"/>
+   <colors><color name="colA" internalFormat="RGBA"/></colors>
+  </renderTarget>
+  <renderTarget name="rtB">
+   <SIZE width="32" height="32"/>
+   <colors><color name="colB" internalFormat="RGBA16F"/></colors>
+   <depth name="depthB"/>
+  </renderTarget>
+ </renderTargets>
+</materialLib>
+"""
+
+THREE_PASSES = GOOD.replace(" </assets>", '  <materialLibs><materialLib filename="rts.mlib"/></materialLibs>\n </assets>').replace(
+    """   <pass class="default" name="draw">
+    <scenes><scene name="S"/></scenes>
+    <camera name="Cam"/>
+    <lights><light name="Sun"/></lights>
+   </pass>""",
+    """   <pass class="default" name="intoA">
+    <scenes><scene name="S"/></scenes>
+    <camera name="Cam"/>
+    <lights><light name="Sun"/></lights>
+    <renderTarget name="rtA" fromLibrary="L"/>
+   </pass>
+   <pass class="default" name="intoB">
+    <scenes><scene name="S"/></scenes>
+    <camera name="Cam"/>
+    <lights><light name="Sun"/></lights>
+    <renderTarget name="rtB" fromLibrary="L"/>
+   </pass>
+   <pass class="quad" name="show">
+    <texture name="colA" fromLibrary="L"/>
+   </pass>""")
+
+
+def write(tmp_path: Path, text: str, name: str = "p.xml", **extra: str) -> Path:
+    for rel, body in extra.items():
+        (tmp_path / rel.replace("__", ".")).write_text(body)
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def pos(text: str, needle: str, delta: int = 0) -> tuple[int, int]:
+    i = text.index(needle) + delta
+    return text.count("\n", 0, i) + 1, i - text.rfind("\n", 0, i)
+
+
+def test_validate_good_project(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, GOOD)
+    rc = main(["validate", "p.xml"])
+    out, err = capsys.readouterr()
+    assert rc == 0
+    assert "ok" in out
+    assert out.startswith("p.xml: ok")
+    assert "project 'Tiny'" in out and "1 pipeline(s), 1 pass(es)" in out and "0 warning(s)" in out
+    assert err == ""
+
+
+def test_validate_bad_project_prints_located_errors(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, BAD_LINES)
+    rc = main(["validate", "p.xml"])
+    out, err = capsys.readouterr()
+    assert rc == 2
+    assert out == ""
+    assert "Traceback" not in err
+    lines = err.splitlines()
+    located = [l for l in lines if re.match(r"^p\.xml:\d+:\d+: error: ", l)]
+    assert len(located) == 2, err
+    fov_line, _ = pos(BAD_LINES, "<FOV")
+    assert located[0] == f"p.xml:{fov_line}:6: error: <FOV> value 500 is out of range [0.1, 179.0]"
+    line, col = pos(BAD_LINES, 'value="FISH"')
+    assert located[1].startswith(f"p.xml:{line}:{col}: error: <TYPE> value 'FISH' is not allowed")
+    assert lines[-1] == "2 errors"
+
+
+def test_validate_absolute_path_and_xml_syntax_error(tmp_path, capsys):
+    text = GOOD.replace("</cameras>", "</camerass>")
+    path = write(tmp_path, text)
+    rc = main(["validate", str(path)])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == ""
+    line, col = pos(text, "</camerass>")
+    assert re.search(rf"p\.xml:{line}:{col}: error: closing tag </camerass> does not match any open element", err)
+    assert "Traceback" not in err
+
+
+def test_validate_lenient_prints_warnings_and_ok(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    text = GOOD.replace('<POSITION x="0" y="0" z="5"/>', '<POSITION x="0" y="0" z="5"/>\n    <ZOOM value="2"/>')
+    write(tmp_path, text)
+    assert main(["validate", "p.xml"]) == 2
+    capsys.readouterr()
+    rc = main(["validate", "--lenient", "p.xml"])
+    out, err = capsys.readouterr()
+    assert rc == 0
+    line, col = pos(text, "<ZOOM", 1)
+    assert err.startswith(f"p.xml:{line}:{col}: warning: unknown tag <ZOOM> in <camera>")
+    assert "ok" in out and "1 warning(s)" in out
+
+
+def test_validate_strict_refuses_unquoted_values(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    text = GOOD.replace('<POSITION x="0" y="0" z="5"/>', '<POSITION x=0 y=0 z=5/>')
+    write(tmp_path, text)
+    assert main(["validate", "p.xml"]) == 0
+    capsys.readouterr()
+    rc = main(["validate", "--strict", "p.xml"])
+    _, err = capsys.readouterr()
+    assert rc == 2
+    line, _ = pos(text, "<POSITION x=0")
+    assert re.match(rf"^p\.xml:{line}:\d+: error: not well-formed XML", err), err
+
+
+def test_validate_missing_project_file(tmp_path, capsys):
+    missing = tmp_path / "nowhere" / "project.xml"
+    rc = main(["validate", str(missing)])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == ""
+    assert str(missing) in err
+    assert "not found" in err and "Traceback" not in err
+
+
+def test_validate_directory_instead_of_file(tmp_path, capsys):
+    rc = main(["validate", str(tmp_path)])
+    _, err = capsys.readouterr()
+    assert rc == 2
+    assert str(tmp_path) in err and "directory" in err
+
+
+def test_plan_reports_live_and_skipped_render_target_passes(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, THREE_PASSES, rts__mlib=RTS)
+    rc = main(["plan", "p.xml"])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    assert err == ""
+    lines = out.splitlines()
+    assert lines[0] == "pipeline 'main': 2 of 3 passes run; final image: output"
+
+    def block(name: str) -> list[str]:
+        start = next(i for i, l in enumerate(lines) if re.match(rf"^\s+\d+\. \[(run |skip)\] {name} ", l))
+        end = next((i for i in range(start + 1, len(lines)) if re.match(r"^\s+\d+\. \[", lines[i])), len(lines))
+        return lines[start:end]
+
+    into_a, into_b, show = block("intoA"), block("intoB"), block("show")
+    assert into_a[0].strip() == "1. [run ] intoA (class default, mode RUN_ALWAYS)"
+    assert any(l.strip() == "writes: L::colA" for l in into_a)
+    assert any(l.strip() == "why: writes L::colA, read by show" for l in into_a)
+
+    assert into_b[0].strip() == "2. [skip] intoB (class default, mode RUN_ALWAYS)"
+    assert any(l.strip() == "writes: L::colB, L::depthB" for l in into_b)
+    skipped = [l.strip() for l in into_b if l.strip().startswith("skipped:")]
+    assert skipped and "nobody reads what it writes (L::colB, L::depthB)" in skipped[0]
+
+    assert show[0].strip() == "3. [run ] show (class quad, mode RUN_ALWAYS)"
+    assert any(l.strip() == "reads:  L::colA" for l in show)
+    assert any(l.strip() == "why: draws to the output" for l in show)
+
+
+def test_plan_unknown_pipeline(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, GOOD)
+    rc = main(["plan", "p.xml", "--pipeline", "nope"])
+    _, err = capsys.readouterr()
+    assert rc == 2
+    assert "pipeline 'nope' is not defined; pipelines: main" in err and "Traceback" not in err
+
+
+def test_plan_bad_project(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, BAD_LINES)
+    rc = main(["plan", "p.xml"])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == ""
+    assert re.search(r"^p\.xml:\d+:\d+: error: <FOV> value 500", err, re.M) and "Traceback" not in err
+
+
+def test_no_command_is_bad_input(capsys):
+    assert main([]) == 2
+    out, _ = capsys.readouterr()
+    assert "validate" in out
+
+
+def test_version(capsys):
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.startswith("nauscat ")
