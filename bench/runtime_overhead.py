@@ -173,14 +173,15 @@ class RawRenderer:
             fbo.clear(*CLEAR, depth=1.0)
             ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
             ctx.cull_face = "back"
-            # per draw: the five uniforms, the matrices computed in numpy
+            # per frame: what every object shares (one material), as a careful hand-written loop does
+            self.u_view.write(view_bytes)
+            self.u_light.write(self.light)
+            self.u_diffuse.write(self.diffuse)
+            # per draw: the object's matrices, computed in numpy
             for vao, model in self.draws:
                 view_model = view @ model
                 self.u_pvm.write(mat_bytes(proj_view @ model))
                 self.u_normal.write(mat_bytes(np.linalg.inv(view_model[:3, :3]).T))
-                self.u_view.write(view_bytes)
-                self.u_light.write(self.light)
-                self.u_diffuse.write(self.diffuse)
                 vao.render(moderngl.TRIANGLES)
 
     def read(self):
@@ -211,14 +212,16 @@ def progress(text):
 
 
 def timed(ctx, render, frames):
-    """Per-frame milliseconds of `render(frames)`, GL work included (finish before and after)."""
+    """Per-frame milliseconds of `render(frames)`, GL work included (finish before and after):
+    (wall clock, process CPU time). CPU time sums all threads (llvmpipe's rasteriser threads too), so
+    it is less sensitive than the wall clock to other programs taking the cores."""
     with ctx:
         ctx.finish()
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         render(frames)
         ctx.finish()
-        t1 = time.perf_counter()
-    return (t1 - t0) * 1000.0 / frames
+        t1, c1 = time.perf_counter(), time.process_time()
+    return (t1 - t0) * 1000.0 / frames, (c1 - c0) * 1000.0 / frames
 
 
 def summary(samples):
@@ -251,12 +254,16 @@ def run_config(name, config, size, frames, repeats, warmup, profile_frames):
         if diff > 1 or lit == 0:
             raise SystemExit(f"[{name}] the raw baseline does not draw what nauscat draws (max diff {diff}, "
                              f"{lit} covered pixels): the comparison would be meaningless")
-        nau, rawt = [], []
+        nau, rawt, nau_cpu, raw_cpu = [], [], [], []
         for r in range(repeats):  # ABAB...: drift (thermal, other load) hits both alike
             progress(f"[{name}] repeat {r + 1}/{repeats}: nauscat")
-            nau.append(timed(rt.ctx, lambda n: rt.render(frames=n), frames))
+            wall, cpu = timed(rt.ctx, lambda n: rt.render(frames=n), frames)
+            nau.append(wall)
+            nau_cpu.append(cpu)
             progress(f"[{name}] repeat {r + 1}/{repeats}: raw moderngl")
-            rawt.append(timed(raw.ctx, raw.render, frames))
+            wall, cpu = timed(raw.ctx, raw.render, frames)
+            rawt.append(wall)
+            raw_cpu.append(cpu)
         progress("")
         profile_text = None
         if profile_frames:
@@ -282,6 +289,8 @@ def run_config(name, config, size, frames, repeats, warmup, profile_frames):
         "frames": frames, "repeats": repeats, "warmup_frames": warmup, "image_max_abs_diff": diff,
         "nauscat": a, "raw_moderngl": b, "ratio_nauscat_over_raw": ratio,
         "paired_ratio_median": float(statistics.median(paired)),
+        "cpu": {"nauscat": summary(nau_cpu), "raw_moderngl": summary(raw_cpu),
+                "ratio_nauscat_over_raw": statistics.median(nau_cpu) / statistics.median(raw_cpu)},
         "overhead_ms_per_frame": a["median_ms"] - b["median_ms"],
         "overhead_us_per_draw": (a["median_ms"] - b["median_ms"]) * 1000.0 / draws,
         "meets_target": ratio <= TARGET_RATIO, "renderer": renderer_info, "profile": profile_text,
@@ -404,6 +413,9 @@ def main(argv=None):
         print(f"  ratio         {r['ratio_nauscat_over_raw']:.3f}x (paired median {r['paired_ratio_median']:.3f}x; "
               f"{verdict} the <= {TARGET_RATIO} target); overhead {r['overhead_ms_per_frame']:.3f} ms/frame = "
               f"{r['overhead_us_per_draw']:.1f} us/draw")
+        c = r["cpu"]
+        print(f"  CPU time      nauscat {c['nauscat']['median_ms']:.3f} vs raw {c['raw_moderngl']['median_ms']:.3f} "
+              f"ms/frame (all threads): ratio {c['ratio_nauscat_over_raw']:.3f}x")
         if r["profile"]:
             print(f"\n  cProfile of nauscat rt.render({max(50, args.frames)}), top 25 by cumulative time:")
             print(r["profile"])

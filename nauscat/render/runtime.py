@@ -18,7 +18,7 @@ from ..project import model as m
 from ..project.plan import OUTPUT, Plan, make_plan
 from .formats import NUMPY_DTYPES
 from .resources import Resources, SceneItem, Target
-from .transforms import CameraMatrices
+from .transforms import CameraMatrices, normal_matrix
 from .uniforms import Binding, DrawContext, accepts, glsl_type_name, make_getter
 
 DEPTH_FUNCS = {"LESS": "<", "NEVER": "0", "ALWAYS": "1", "LEQUAL": "<=", "EQUAL": "==", "GEQUAL": ">=",
@@ -43,6 +43,7 @@ class DrawItem:
     state: tuple
     order: int
     model: np.ndarray
+    model_normal: np.ndarray  # inverse-transpose of the model's 3×3, computed once
     material: m.MaterialDef
     mode: int
 
@@ -100,6 +101,9 @@ class Runtime:
         self._dc = DrawContext()
         self._dc.runtime = self
         self._output = self._make_output()
+        self._written: dict[int, bytes] = {}
+        self._matrix_cache: dict[str, tuple] = {}
+        self._states: dict[tuple, tuple] = {}
         self._runs: list[PassRun] = []
         try:
             for pp in self.plan.live:
@@ -175,7 +179,7 @@ class Runtime:
         dc.render_target = run.target.definition if run.target else None
         if p.camera:
             dc.camera = self.cameras[p.camera]
-            dc.matrices = CameraMatrices(dc.camera.values, vp_values["ABSOLUTE_RATIO"])
+            dc.matrices = self._matrices(dc.camera, vp_values["ABSOLUTE_RATIO"])
         else:
             dc.camera = None
             dc.matrices = _IDENTITY_MATRICES
@@ -183,23 +187,43 @@ class Runtime:
             run.items = self._build_items(p)
         base = (bool(values["DEPTH_ENABLE"]), values["DEPTH_FUNC"], bool(values["DEPTH_MASK"]))
         applied = None
+        instances = max(1, p.instances)
+        written = self._written  # last bytes sent to each uniform: GL keeps them per program
+        pass_values: dict[tuple, bytes] = {}
         for item in run.items:
             state = item.state
-            if state != applied:
+            if state is not applied:
                 self._apply_state(fbo, state, base, bool(values["COLOR_ENABLE"]))
                 applied = state
             for unit, tex, smp in item.textures:
                 tex.use(location=unit)
                 smp.use(location=unit)
             dc.model = item.model
+            dc.model_normal = item.model_normal
             dc.material = item.material
             for b in item.bindings:
-                b.apply(dc)
-            item.vao.render(item.mode, instances=max(1, p.instances))
+                if b.per_draw:
+                    data = b.bytes_for(dc)
+                else:
+                    data = pass_values.get(b.pass_key)
+                    if data is None:
+                        data = pass_values[b.pass_key] = b.bytes_for(dc)
+                if written.get(b.uniform_key) != data:
+                    b.uniform.write(data)
+                    written[b.uniform_key] = data
+            item.vao.render(item.mode, instances=instances)
             for unit, _tex, smp in item.textures:
                 smp.clear(location=unit)
         fbo.depth_mask = True
         _colour_mask(fbo, (True,) * 4)
+
+    def _matrices(self, camera: m.Camera, aspect: float) -> CameraMatrices:
+        key = CameraMatrices.key(camera.values, aspect)
+        cached = self._matrix_cache.get(camera.name)
+        if cached is None or cached[0] != key:
+            cached = (key, CameraMatrices(camera.values, aspect))
+            self._matrix_cache[camera.name] = cached
+        return cached[1]
 
     def _apply_state(self, fbo, state: tuple, base: tuple, colour_enable: bool) -> None:
         import moderngl
@@ -257,7 +281,7 @@ class Runtime:
             vao = self.resources.vao(si.mesh, prog)
             mode = moderngl.LINES if si.mesh.primitive == "LINES" else moderngl.TRIANGLES
             items.append(DrawItem(vao, bindings, textures, self._state_tuple(state_def), order, si.model,
-                                  material, mode))
+                                  normal_matrix(si.model), material, mode))
         items.sort(key=lambda it: it.order)  # stable: equal orders keep scene order
         return items
 
@@ -269,7 +293,8 @@ class Runtime:
             for key in sdef.explicit:
                 if key in defaults:
                     defaults[key] = sdef.values[key]
-        return tuple(defaults[k] for k in STATE_KEYS)
+        state = tuple(defaults[k] for k in STATE_KEYS)
+        return self._states.setdefault(state, state)  # equal states share one object: cheap `is` tests
 
     def _bindings(self, prog, material: m.MaterialDef) -> list[Binding]:
         members = {name: prog[name] for name in prog}
@@ -292,7 +317,7 @@ class Runtime:
                                                   f"{v.dtype}", v.loc))
                 continue
             fed.add(v.uniform)
-            bindings.append(Binding(uniform, make_getter(v, self.project, self), v.dtype, glsl))
+            bindings.append(Binding(uniform, make_getter(v, self.project, self), v, glsl))
         if errors:
             raise ShaderError(errors)
         for name in uniforms:
@@ -406,7 +431,7 @@ class Runtime:
     def camera_matrices(self, name: str, viewport: dict) -> CameraMatrices:
         cam = self.cameras[name]
         vp = self.viewport_values(cam.values.get("viewport")) if cam.values.get("viewport") else viewport
-        return CameraMatrices(cam.values, vp["ABSOLUTE_RATIO"])
+        return self._matrices(cam, vp["ABSOLUTE_RATIO"])
 
     def no_light_value(self, comp: str, p: m.Pass, vid: int | None):
         self._warn(f"pass '{p.full_name}' has {len(p.lights)} light(s) but a shader asks for LIGHT id {vid}",

@@ -86,20 +86,21 @@ def ortho(left: float, right: float, bottom: float, top: float, near: float, far
 BIAS = np.array([[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1.0]])
 
 
-def normal_matrix(view_model: np.ndarray) -> np.ndarray:
-    """Inverse-transpose of the upper 3×3 (eye-space normals)."""
-    upper = view_model[:3, :3]
+def normal_matrix(matrix: np.ndarray) -> np.ndarray:
+    """Inverse-transpose of the upper 3×3. inv(V·M)ᵀ = inv(V)ᵀ·inv(M)ᵀ, so the renderer keeps one
+    factor per camera and one per object and multiplies them per draw instead of inverting."""
+    upper = matrix[:3, :3]
     try:
         return np.linalg.inv(upper).T
     except np.linalg.LinAlgError:
-        return np.eye(3)
+        return np.linalg.pinv(upper).T  # a zero scale: keep going, as GL would draw it flat
 
 
 class CameraMatrices:
     """A camera's derived matrices for one aspect ratio."""
 
     __slots__ = ("view", "projection", "projection_view", "view_inverse", "projection_inverse", "ts05_pvm",
-                 "position", "view_dir", "up", "right")
+                 "position", "view_dir", "up", "right", "view_normal")
 
     def __init__(self, values: dict, aspect: float):
         pos = values["POSITION"]
@@ -118,3 +119,10 @@ class CameraMatrices:
         self.view_dir = np.append(view_dir / np.linalg.norm(view_dir), 0.0)
         self.right = np.append(self.view[0, :3], 0.0)
         self.up = np.append(self.view[1, :3], 0.0)
+        self.view_normal = normal_matrix(self.view)
+
+    @staticmethod
+    def key(values: dict, aspect: float) -> tuple:
+        """What the matrices depend on: equal keys give equal matrices (cache key)."""
+        return (aspect, values["TYPE"], values["POSITION"], values["VIEW"], values["UP"], values["FOV"],
+                values["NEAR"], values["FAR"], values["LEFT"], values["RIGHT"], values["BOTTOM"], values["TOP"])

@@ -11,7 +11,9 @@ import numpy as np
 from ..errors import Diagnostic, ShaderError
 from ..project import model as m
 from ..project.registry import GLSL_TYPES
-from .transforms import CameraMatrices, normal_matrix
+import struct
+
+from .transforms import CameraMatrices
 
 GL_TYPE_NAMES = {
     0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4", 0x1404: "int", 0x8B53: "ivec2",
@@ -33,8 +35,8 @@ def glsl_type_name(gl_type: int) -> str:
 class DrawContext:
     """What CURRENT means while one object is drawn."""
 
-    __slots__ = ("runtime", "pass_", "camera", "matrices", "model", "material", "viewport", "lights",
-                 "render_target", "_cache")
+    __slots__ = ("runtime", "pass_", "camera", "matrices", "model", "model_normal", "material", "viewport",
+                 "lights", "render_target")
 
     def __init__(self):
         self.runtime = None
@@ -42,11 +44,11 @@ class DrawContext:
         self.camera: m.Camera | None = None
         self.matrices: CameraMatrices | None = None
         self.model = np.eye(4)
+        self.model_normal = np.eye(3)
         self.material: m.MaterialDef | None = None
         self.viewport: dict[str, Any] = {}
         self.lights: list[m.Light] = []
         self.render_target: m.RenderTargetDef | None = None
-        self._cache: dict[str, np.ndarray] = {}
 
     def renderer_matrix(self, name: str) -> np.ndarray:
         mats = self.matrices
@@ -65,7 +67,7 @@ class DrawContext:
         if name == "TS05_PVM":
             return mats.ts05_pvm @ self.model
         if name == "NORMAL":
-            return normal_matrix(mats.view @ self.model)
+            return mats.view_normal @ self.model_normal
         return np.eye(4)  # TEXTURE
 
 
@@ -163,16 +165,44 @@ def make_getter(v: m.ValueOf, project: m.Project, runtime) -> Getter:
     raise ShaderError(Diagnostic("error", f"valueof type {t} is not supported", v.loc))
 
 
+# what changes from one draw to the next; every other binding is constant during a pass
+PER_DRAW = {("RENDERER", c) for c in ("MODEL", "VIEW_MODEL", "PROJECTION_VIEW_MODEL", "NORMAL", "TS05_PVM",
+                                      "TEXTURE_COUNT")}
+
+
+def is_per_draw(v: m.ValueOf) -> bool:
+    return (v.type, v.component) in PER_DRAW or (v.context == "CURRENT" and v.type in ("COLOR", "TEXTURE"))
+
+
+def make_packer(dtype: str, glsl: str) -> Callable[[Any], bytes]:
+    """The fastest correct way to turn this binding's values into uniform bytes, chosen once."""
+    if glsl in ("mat4", "mat3", "mat2"):
+        return lambda v: np.ascontiguousarray(np.asarray(v, dtype="f4").T).tobytes()
+    if glsl == "float":
+        return lambda v: struct.pack("f", v)
+    if glsl in ("int", "sampler", "bool"):
+        return lambda v: struct.pack("i", int(v))
+    if glsl == "uint":
+        return lambda v: struct.pack("I", int(v))
+    if glsl in ("vec2", "vec3", "vec4"):
+        fmt, n = f"{glsl[-1]}f", int(glsl[-1])
+        return lambda v: struct.pack(fmt, *tuple(v)[:n])
+    return lambda v: _pack(v, dtype, glsl)
+
+
 class Binding:
-    """One uniform fed by one valueof."""
+    """One uniform fed by one valueof. `per_draw` bindings are re-evaluated for every object; the
+    others once per pass (`pass_key` shares them between materials)."""
 
-    __slots__ = ("uniform", "getter", "dtype", "glsl", "static_bytes")
+    __slots__ = ("uniform", "getter", "pack", "per_draw", "pass_key", "uniform_key")
 
-    def __init__(self, uniform, getter: Getter, dtype: str, glsl: str):
+    def __init__(self, uniform, getter: Getter, v: m.ValueOf, glsl: str):
         self.uniform = uniform
         self.getter = getter
-        self.dtype = dtype
-        self.glsl = glsl
+        self.pack = make_packer(v.dtype, glsl)
+        self.per_draw = is_per_draw(v)
+        self.pass_key = (v.type, v.context, v.component, v.id, glsl)
+        self.uniform_key = id(uniform)
 
-    def apply(self, dc: DrawContext) -> None:
-        self.uniform.write(_pack(self.getter(dc), self.dtype, self.glsl))
+    def bytes_for(self, dc: DrawContext) -> bytes:
+        return self.pack(self.getter(dc))
