@@ -349,10 +349,7 @@ class _Loader:
         for section in each("stringAliases"):
             self.diag.warning("<stringAliases> has no effect (Nau3D never loads it either)", section.loc)
         for section in each("attributes"):
-            for c in section.children:
-                if c.tag != "attribute":
-                    self.unknown_child(c, section, ["attribute"])
-                    continue
+            for c in self._items(section, "attribute", check=False):
                 self.load_user_attribute(c)
         for tag in ("physicsLibs",):
             for section in each(tag):
@@ -361,19 +358,13 @@ class _Loader:
         scenes: dict[str, m.Scene] = {}
         for section in each("scenes"):
             self.check_attrs(section)
-            for c in section.children:
-                if c.tag != "scene":
-                    self.unknown_child(c, section, ["scene"])
-                    continue
+            for c in self._items(section, "scene", check=False):
                 scene = self.load_scene(c)
                 if scene:
                     self.define(scenes, scene.name, scene, c, "scene")
         viewports: dict[str, m.Viewport] = {}
         for section in each("viewports"):
-            for c in section.children:
-                if c.tag != "viewport":
-                    self.unknown_child(c, section, ["viewport"])
-                    continue
+            for c in self._items(section, "viewport", check=False):
                 self.check_attrs(c, required=("name",), ignored=("fixed",))
                 vp = self.new_object(m.Viewport, "VIEWPORT", c)
 
@@ -384,10 +375,7 @@ class _Loader:
                 self.read_props(c, self.registry["VIEWPORT"], vp, setter=vp_setter)
                 self.define(viewports, vp.name, vp, c, "viewport")
         for section in each("lights"):
-            for c in section.children:
-                if c.tag != "light":
-                    self.unknown_child(c, section, ["light"])
-                    continue
+            for c in self._items(section, "light", check=False):
                 self.check_attrs(c, required=("name",), ignored=("type",))
                 light = self.new_object(m.Light, "LIGHT", c)
                 self._apply_user_defaults(light, "LIGHT")
@@ -406,10 +394,7 @@ class _Loader:
                 self.define(self.lights, light.name, light, c, "light")
         cameras: dict[str, m.Camera] = {}
         for section in each("cameras"):
-            for c in section.children:
-                if c.tag != "camera":
-                    self.unknown_child(c, section, ["camera"])
-                    continue
+            for c in self._items(section, "camera", check=False):
                 cam = self.load_camera(c)
                 self.define(cameras, cam.name, cam, c, "camera")
         for tag in ("sensors", "routes", "interpolators", "events"):
@@ -684,8 +669,10 @@ class _Loader:
                     lib.materials[mat.name.partition("::")[2]] = mat
         return lib
 
-    def _items(self, section: Node, tag: str, allowed=()):
-        self.check_attrs(section, allowed=allowed)
+    def _items(self, section: Node, tag: str, allowed=(), check: bool = True):
+        """The children of `section` named `tag`; any other child is an unknown tag."""
+        if check:
+            self.check_attrs(section, allowed=allowed)
         for c in section.children:
             if c.tag != tag:
                 self.unknown_child(c, section, [tag])
@@ -778,10 +765,7 @@ class _Loader:
             if child.tag not in self.STAGES:
                 self.unknown_child(child, c, self.STAGES)
                 continue
-            for f in child.children:
-                if f.tag != "file":
-                    self.unknown_child(f, child, ["file"])
-                    continue
+            for f in self._items(child, "file", check=False):
                 self.check_attrs(f, required=("name",))
                 if f.get("name"):
                     path = self.find_file(base, f.get("name"), f, "name", "shader file")
@@ -818,10 +802,7 @@ class _Loader:
             elif tag == "textures":
                 self.check_attrs(child)
                 mat.textures = [t for t in mat.textures if False]  # a material lists its own textures
-                for t in child.children:
-                    if t.tag != "texture":
-                        self.unknown_child(t, child, ["texture"])
-                        continue
+                for t in self._items(child, "texture", check=False):
                     binding = self.load_texture_binding(t, lib.name, "UNIT")
                     if binding:
                         mat.textures.append(binding)
@@ -836,14 +817,8 @@ class _Loader:
                     mat.shader = self.qualify(child.get("name"), child.get("fromLibrary"), lib.name)
                     self.later(lambda s=mat.shader, n=child: self.require_shader(s, n))
                 mat.values = []
-                for v in child.children:
-                    if v.tag != "values":
-                        self.unknown_child(v, child, ["values"])
-                        continue
-                    for vo in v.children:
-                        if vo.tag != "valueof":
-                            self.unknown_child(vo, v, ["valueof"])
-                            continue
+                for v in self._items(child, "values", check=False):
+                    for vo in self._items(v, "valueof", check=False):
                         value = self.load_valueof(vo)
                         if value:
                             mat.values.append(value)
@@ -1017,10 +992,7 @@ class _Loader:
                 if "drawIndirectBuffer" in child.attrs:
                     self.err("drawIndirectBuffer is not supported", child.attr_loc("drawIndirectBuffer"))
                 p.instances = self.number(child, "instances", "uint", 0) or 0
-                for s in child.children:
-                    if s.tag != "scene":
-                        self.unknown_child(s, child, ["scene"])
-                        continue
+                for s in self._items(child, "scene", check=False):
                     self.check_attrs(s, required=("name",))
                     if s.get("name"):
                         p.scenes.append(s.get("name"))
@@ -1062,10 +1034,7 @@ class _Loader:
                     self.err("<renderTarget> needs name= (with fromLibrary=) or sameas=", child.loc)
             elif tag == "lights":
                 self.check_attrs(child)
-                for light in child.children:
-                    if light.tag != "light":
-                        self.unknown_child(light, child, ["light"])
-                        continue
+                for light in self._items(child, "light", check=False):
                     self.check_attrs(light, required=("name",))
                     name = light.get("name")
                     if name and name not in self.lights:
@@ -1075,10 +1044,7 @@ class _Loader:
                         p.lights.append(name)
             elif tag == "materialMaps":
                 self.check_attrs(child)
-                for mp in child.children:
-                    if mp.tag != "map":
-                        self.unknown_child(mp, child, ["map"])
-                        continue
+                for mp in self._items(child, "map", check=False):
                     self.check_attrs(mp, required=("toMaterial",), allowed=("fromMaterial", "toLibrary"))
                     if not mp.get("toMaterial"):
                         continue
@@ -1087,10 +1053,7 @@ class _Loader:
                     p.material_maps.append(m.MaterialMap(mp.get("fromMaterial", "*"), target, mp.loc))
             elif tag == "injectionMaps":
                 self.check_attrs(child)
-                for mp in child.children:
-                    if mp.tag != "map":
-                        self.unknown_child(mp, child, ["map"])
-                        continue
+                for mp in self._items(child, "map", check=False):
                     inj = self.load_injection(mp)
                     if inj:
                         p.injection_maps.append(inj)
@@ -1123,10 +1086,7 @@ class _Loader:
                 inj.color_parts = chosen or tuple(x.upper() for x in parts)
                 self.later(lambda q=inj.color_from, n=part: self.require_material(q, n))
             elif part.tag == "textures":
-                for t in part.children:
-                    if t.tag != "texture":
-                        self.unknown_child(t, part, ["texture"])
-                        continue
+                for t in self._items(part, "texture", check=False):
                     binding = self.load_texture_binding(t, m.DEFAULT_LIB, "toUnit")
                     if binding:
                         inj.textures.append(binding)
