@@ -39,6 +39,11 @@ class Target:
     depth: tuple[str, object] | None
     definition: m.RenderTargetDef | None
 
+    @property
+    def textures(self) -> set[int]:
+        """ids of the GL textures this target writes (for hazard checks)."""
+        return {id(c[1]) for c in self.colours} | ({id(self.depth[1])} if self.depth else set())
+
 
 class Resources:
     def __init__(self, ctx, project: m.Project, diagnostics: list[Diagnostic]):

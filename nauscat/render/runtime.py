@@ -104,6 +104,7 @@ class Runtime:
         self._written: dict[int, bytes] = {}
         self._matrix_cache: dict[str, tuple] = {}
         self._states: dict[tuple, tuple] = {}
+        self._sampled: set[int] = set()  # ids of textures sampled since the last memory barrier
         self._runs: list[PassRun] = []
         try:
             for pp in self.plan.live:
@@ -163,9 +164,16 @@ class Runtime:
         ox, oy = vp_values["ABSOLUTE_ORIGIN"]
         vw, vh = vp_values["ABSOLUTE_SIZE"]
         viewport = (int(ox), int(oy), int(vw), int(vh))
+        if run.target is not None and self._sampled & run.target.textures:
+            # this pass renders into a texture sampled since the last barrier (ping-pong, feedback
+            # across frames): order the two, or llvmpipe can lose blended writes (seen on Mesa 22.3)
+            ctx.memory_barrier()
+            self._sampled.clear()
         fbo.use()
         fbo.viewport = viewport
         colour_clear, depth_clear = values["COLOR_CLEAR"], values["DEPTH_CLEAR"]
+        if run.target is not None and run.target.depth is None:
+            depth_clear = False  # nothing to clear
         if colour_clear or depth_clear:
             # glClear honours the write masks: mask out what this pass does not clear
             _colour_mask(fbo, (bool(colour_clear),) * 4)
@@ -198,6 +206,8 @@ class Runtime:
             for unit, tex, smp in item.textures:
                 tex.use(location=unit)
                 smp.use(location=unit)
+            if item.textures:
+                self._sampled.update(id(t) for _u, t, _s in item.textures)
             dc.model = item.model
             dc.model_normal = item.model_normal
             dc.material = item.material
