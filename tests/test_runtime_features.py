@@ -293,3 +293,78 @@ def test_info_command_names_renderer(capsys):
     assert main(["info"]) == 0
     out = capsys.readouterr().out
     assert "renderer:" in out and "version:" in out and "EGL device 0" in out
+
+
+IMAGE_PROJECT = """
+<?xml version="1.0" ?>
+<project name="image" width=8 height=4>
+  <assets><materialLibs><materialLib filename="i.mlib"/></materialLibs></assets>
+  <pipelines><pipeline name="p">
+    <pass class="quad" name="show"><texture name="picture" fromLibrary="I" /></pass>
+  </pipeline></pipelines>
+</project>
+"""
+IMAGE_MLIB = """
+<?xml version="1.0" ?>
+<materialLib name="I">
+  <textures><texture name="picture" filename="images\\\\pic.png" /></textures>
+</materialLib>
+"""
+
+
+def test_image_texture_keeps_top_row_on_top(write_files, runtime_factory):
+    """A PNG drawn by a quad pass comes back as it was written (no flip on the way in or out);
+    the path uses a Windows backslash."""
+    from PIL import Image
+
+    root = write_files({"p.xml": IMAGE_PROJECT, "i.mlib": IMAGE_MLIB})
+    picture = np.zeros((4, 8, 4), np.uint8)
+    picture[..., 3] = 255
+    picture[0, :, 0] = 255          # top row red
+    picture[-1, :, 2] = 255         # bottom row blue
+    picture[:, 0, 1] = 255          # left column green
+    (root / "images").mkdir()
+    Image.fromarray(picture).save(root / "images" / "pic.png")
+    # at 1:1 size, the default LINEAR filter samples texel centres exactly
+    out = runtime_factory(nauscat.load(str(root / "p.xml"))).render().read()
+    np.testing.assert_array_equal(out, picture)
+
+
+def test_missing_image_is_an_error_naming_the_path(write_files, runtime_factory):
+    root = write_files({"p.xml": IMAGE_PROJECT, "i.mlib": IMAGE_MLIB})
+    with pytest.raises(nauscat.LoadError) as info:
+        nauscat.load(str(root / "p.xml"))
+    assert str(root / "images" / "pic.png") in str(info.value) and "i.mlib:3:" in str(info.value)
+
+
+GS = """
+#version 330
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+out vec4 tint;
+void main() {
+    for (int i = 0; i < 3; ++i) {
+        gl_Position = gl_in[i].gl_Position;
+        tint = vec4(1.0, 0.5, 0.25, 1.0);
+        EmitVertex();
+    }
+    EndPrimitive();
+}
+"""
+GS_FS = """
+#version 330
+in vec4 tint;
+out vec4 c;
+void main() { c = tint; }
+"""
+
+
+def test_geometry_shader_stage(write_files, runtime_factory):
+    lib = LIB.replace('<shaders><shader name="flat" vs="flat.vert" ps="flat.frag" /></shaders>',
+                      '<shaders><shader name="flat" vs="flat.vert" gs="tint.geom" ps="tint.frag" /></shaders>')
+    body = '<materialMaps><map fromMaterial="*" toLibrary="L" toMaterial="flatShader" /></materialMaps>'
+    rt, img = render(write_files, runtime_factory, body, files={"lib.mlib": lib, "tint.geom": GS,
+                                                                "tint.frag": GS_FS})
+    assert tuple(img[LEFT_PX]) == (255, 128, 64, 255)
+    # the material binds 'diffuse', which the geometry-shader program does not use: reported, not fatal
+    assert any("diffuse" in d.message and "no active uniform" in d.message for d in rt.diagnostics)
