@@ -680,10 +680,17 @@ class _Loader:
             yield c
 
     def load_render_target(self, c: Node, lib: m.MaterialLib) -> m.RenderTargetDef | None:
-        self.check_attrs(c, required=("name",))
+        self.check_attrs(c, required=("name",), allowed=("size",))
         rt = self.new_object(m.RenderTargetDef, "RENDER_TARGET", c)
         self.read_props(c, self.registry["RENDER_TARGET"], rt, structural=("colors", "depth", "depthStencil"))
-        if c.find("SIZE") is None:
+        if "size" in c.attrs:
+            # nauscat extension: a target that follows the output size (--size), e.g. an HDR buffer
+            if c.get("size") != "output":
+                self.err(f"renderTarget size='{c.get('size')}' is not allowed; valid: output", c.attr_loc("size"))
+            elif c.find("SIZE") is not None:
+                self.err("give either size=\"output\" or a <SIZE/>, not both", c.attr_loc("size"))
+            rt.follows_output = True
+        elif c.find("SIZE") is None:
             self.err(f"render target '{rt.name}' needs a <SIZE width= height=/>", c.loc)
         elif "SIZE" in rt.explicit:
             w, h = rt.values["SIZE"]
@@ -1045,12 +1052,14 @@ class _Loader:
             elif tag == "materialMaps":
                 self.check_attrs(child)
                 for mp in self._items(child, "map", check=False):
-                    self.check_attrs(mp, required=("toMaterial",), allowed=("fromMaterial", "toLibrary"))
+                    self.check_attrs(mp, required=("toMaterial",),
+                                     allowed=("fromMaterial", "toLibrary", "cameraOutside", "cameraInside"))
                     if not mp.get("toMaterial"):
                         continue
                     target = self.qualify(mp.get("toMaterial"), mp.get("toLibrary"), None)
                     self.later(lambda q=target, n=mp: self.require_material(q, n))
-                    p.material_maps.append(m.MaterialMap(mp.get("fromMaterial", "*"), target, mp.loc))
+                    p.material_maps.append(m.MaterialMap(mp.get("fromMaterial", "*"), target, mp.loc,
+                                                         self.camera_condition(mp)))
             elif tag == "injectionMaps":
                 self.check_attrs(child)
                 for mp in self._items(child, "map", check=False):
@@ -1065,6 +1074,32 @@ class _Loader:
         elif cls == "default" and not p.camera:
             self.err(f"pass '{p.name}' needs a <camera name=../> (or a defaultCamera= on its pipeline)", c.loc)
         return p
+
+    def camera_condition(self, mp: Node) -> m.CameraCondition | None:
+        """cameraOutside= / cameraInside= on a map: a radius, a constant, or a RENDERER attribute."""
+        sides = [a for a in ("cameraOutside", "cameraInside") if a in mp.attrs]
+        if not sides:
+            return None
+        if len(sides) > 1:
+            self.err("a map takes cameraOutside= or cameraInside=, not both", mp.loc)
+            return None
+        attr = sides[0]
+        raw = mp.get(attr, "").strip()
+        side = "outside" if attr == "cameraOutside" else "inside"
+        renderer = self.registry["RENDERER"]
+        if raw in renderer and renderer[raw].user:
+            if renderer[raw].dtype not in ("FLOAT", "DOUBLE", "INT", "UINT"):
+                self.err(f"{attr}='{raw}': RENDERER attribute '{raw}' is {renderer[raw].dtype}, not a number",
+                         mp.attr_loc(attr))
+                return None
+            return m.CameraCondition(side, None, raw)
+        try:
+            return m.CameraCondition(side, parse_float(raw, self.constants), None)
+        except ValueProblem as exc:
+            users = [n for n, d in renderer.defs.items() if d.user]
+            self.err(f"{attr}: {exc}; it may also name a RENDERER user attribute"
+                     f" ({', '.join(users) or 'none defined'})", mp.attr_loc(attr))
+            return None
 
     def load_injection(self, mp: Node) -> m.InjectionMap | None:
         self.check_attrs(mp, required=("toMaterial",))

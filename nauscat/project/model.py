@@ -128,6 +128,7 @@ class Attachment:
 class RenderTargetDef(Attributed):
     colors: list[Attachment] = field(default_factory=list)
     depth: Attachment | None = None
+    follows_output: bool = False  # nauscat extension size="output": as large as the output
 
     @property
     def size(self) -> tuple[int, int]:
@@ -147,10 +148,25 @@ class MaterialLib:
 
 
 @dataclass
+class CameraCondition:
+    """nauscat extension: a map applies only while the pass camera is outside (distance from the
+    origin >= radius) or inside the sphere of `radius` — O'Neil's space/atmosphere shader switch."""
+
+    side: str  # "outside" | "inside"
+    radius: float | None  # a number, or
+    radius_attribute: str | None  # the name of a RENDERER attribute holding it (e.g. fOuterRadius)
+
+    def holds(self, distance: float, renderer_values: dict) -> bool:
+        radius = self.radius if self.radius is not None else float(renderer_values[self.radius_attribute])
+        return distance >= radius if self.side == "outside" else distance < radius
+
+
+@dataclass
 class MaterialMap:
     from_material: str  # name, prefix* or *
     to_material: str  # qualified
     loc: Location
+    condition: CameraCondition | None = None
 
     def matches(self, name: str) -> bool:
         return name_matches(self.from_material, name)

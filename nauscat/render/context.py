@@ -50,8 +50,24 @@ class Window:
         self.ctx = moderngl.create_context(require=330)
         self.drag_from: tuple[float, float] | None = None
         self.orbit_delta = [0.0, 0.0]
+        self.sun_delta = 0.0
         glfw.set_mouse_button_callback(self.handle, self._on_button)
         glfw.set_cursor_pos_callback(self.handle, self._on_move)
+        glfw.set_key_callback(self.handle, self._on_key)
+
+    def _on_key(self, _win, key, _scancode, action, _mods):
+        """Up/Down (or W/S) raise and lower the sun by one degree per press or repeat."""
+        if action in (self.glfw.PRESS, self.glfw.REPEAT):
+            if key in (self.glfw.KEY_UP, self.glfw.KEY_W):
+                self.sun_delta += 1.0
+            elif key in (self.glfw.KEY_DOWN, self.glfw.KEY_S):
+                self.sun_delta -= 1.0
+            elif key == self.glfw.KEY_ESCAPE:
+                self.glfw.set_window_should_close(self.handle, True)
+
+    def take_sun(self) -> float:
+        delta, self.sun_delta = self.sun_delta, 0.0
+        return delta
 
     def _on_button(self, _win, button, action, _mods):
         if button == self.glfw.MOUSE_BUTTON_LEFT:

@@ -46,8 +46,9 @@ class Target:
 
 
 class Resources:
-    def __init__(self, ctx, project: m.Project, diagnostics: list[Diagnostic]):
+    def __init__(self, ctx, project: m.Project, diagnostics: list[Diagnostic], output_size: tuple[int, int]):
         self.ctx = ctx
+        self.output_size = output_size
         self.project = project
         self.diag = diagnostics
         self.programs: dict[str, object] = {}
@@ -134,7 +135,7 @@ class Resources:
         rt = self.project.render_target(rt_qname)
         if rt is None:
             raise LoadError(f"render target '{rt_qname}' is not defined")
-        w, h = rt.size
+        w, h = self.output_size if rt.follows_output else rt.size
         self.check_size(w, h, rt.loc)
         colours = []
         for att in rt.colors:

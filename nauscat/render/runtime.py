@@ -50,12 +50,13 @@ class DrawItem:
 
 @dataclass
 class PassRun:
-    """A live pass ready to draw: its target, and draw items built on first use."""
+    """A live pass ready to draw: its target, and draw items built on first use — one list per
+    state of the pass's camera conditions (the space/atmosphere switch)."""
 
     pass_: m.Pass
     target: Target | None
-    items: list[DrawItem] | None = None
-    seconds: list[float] = field(default_factory=list)
+    items: dict[tuple, list[DrawItem]] = field(default_factory=dict)
+    conditional: bool = False
 
 
 class Runtime:
@@ -86,7 +87,7 @@ class Runtime:
             raise GLError(f"unknown backend '{backend}'; valid: egl, window")
         self.diagnostics: list[Diagnostic] = []
         self.plan: Plan = make_plan(project, pipeline, keep)
-        self.resources = Resources(self.ctx, project, self.diagnostics)
+        self.resources = Resources(self.ctx, project, self.diagnostics, self.size)
         self.frame = 0
         self.start_time = time.perf_counter()
         # mutable copies: scripts and the window's orbit change these, never the model
@@ -110,7 +111,7 @@ class Runtime:
             for pp in self.plan.live:
                 p = pp.pass_
                 target = self.resources.target(p.render_target) if p.render_target else None
-                self._runs.append(PassRun(p, target))
+                self._runs.append(PassRun(p, target, conditional=any(mp.condition for mp in p.material_maps)))
         except Exception:
             self.release()
             raise
@@ -191,14 +192,16 @@ class Runtime:
         else:
             dc.camera = None
             dc.matrices = _IDENTITY_MATRICES
-        if run.items is None:
-            run.items = self._build_items(p)
+        switch = self._conditions(p) if run.conditional else ()
+        items = run.items.get(switch)
+        if items is None:
+            items = run.items[switch] = self._build_items(p, switch)
         base = (bool(values["DEPTH_ENABLE"]), values["DEPTH_FUNC"], bool(values["DEPTH_MASK"]))
         applied = None
         instances = max(1, p.instances)
         written = self._written  # last bytes sent to each uniform: GL keeps them per program
         pass_values: dict[tuple, bytes] = {}
-        for item in run.items:
+        for item in items:
             state = item.state
             if state is not applied:
                 self._apply_state(fbo, state, base, bool(values["COLOR_ENABLE"]))
@@ -262,19 +265,27 @@ class Runtime:
         fbo.use()  # moderngl applies write masks when the framebuffer is bound
 
     # ------------------------------------------------------------------ draw items
-    def _build_items(self, p: m.Pass) -> list[DrawItem]:
+    def _conditions(self, p: m.Pass) -> tuple:
+        """Which conditional maps hold now (the camera's distance from the planet centre)."""
+        cam = self.cameras.get(p.camera) if p.camera else None
+        distance = math.sqrt(sum(x * x for x in cam.values["POSITION"][:3])) if cam else 0.0
+        return tuple(mp.condition.holds(distance, self.renderer_values) if mp.condition else True
+                     for mp in p.material_maps)
+
+    def _build_items(self, p: m.Pass, switch: tuple = ()) -> list[DrawItem]:
         import moderngl
 
+        maps = [mp for mp, on in zip(p.material_maps, switch or (True,) * len(p.material_maps)) if on]
         items: list[DrawItem] = []
         if p.pass_class == "quad":
-            material = self._quad_material(p)
+            material = self._quad_material(p, maps)
             sources = [SceneItem(self._quad, np.eye(4), "__Quad")]
             resolved = [(sources[0], material)]
         else:
             resolved = []
             for scene_name in p.scenes:
                 for si in self.resources.scene(scene_name):
-                    resolved.append((si, self._pass_material(p, si.material)))
+                    resolved.append((si, self._pass_material(p, si.material, maps)))
         for si, material in resolved:
             state_def = self.project.state(material.state) if material.state else None
             order = state_def.values["ORDER"] if state_def else 0
@@ -363,9 +374,9 @@ class Runtime:
         lib.materials[name] = mat
         return mat
 
-    def _pass_material(self, p: m.Pass, name: str) -> m.MaterialDef:
+    def _pass_material(self, p: m.Pass, name: str, maps: list[m.MaterialMap]) -> m.MaterialDef:
         mapped = None
-        for mp in p.material_maps:
+        for mp in maps:
             if mp.matches(name):
                 mapped = mp.to_material
         if mapped is not None:
@@ -392,8 +403,8 @@ class Runtime:
             mat.textures = [t for t in mat.textures if t.unit not in units] + list(injection.textures)
         return mat
 
-    def _quad_material(self, p: m.Pass) -> m.MaterialDef:
-        for mp in reversed(p.material_maps):
+    def _quad_material(self, p: m.Pass, maps: list[m.MaterialMap]) -> m.MaterialDef:
+        for mp in reversed(maps):
             if mp.matches("__Quad"):
                 return self.project.material(mp.to_material)
         if p.quad_material:
@@ -507,6 +518,7 @@ class Runtime:
         """Render to the window until it is closed (or `max_frames` frames); dragging orbits the
         first pass camera."""
         cams = [run.pass_.camera for run in self._runs if run.pass_.camera]
+        suns = [run.pass_.lights[0] for run in self._runs if run.pass_.lights]
         start = self.frame
         while self.window is not None and not self.window.should_close():
             if max_frames is not None and self.frame - start >= max_frames:
@@ -514,6 +526,12 @@ class Runtime:
             dx, dy = self.window.take_orbit()
             if cams and (dx or dy):
                 orbit(self.cameras[cams[0]].values, dx, dy)
+            degrees = self.window.take_sun()
+            if suns and degrees:
+                # the zenith of a planet-centred scene is where the camera stands; else +y
+                pos = np.array(self.cameras[cams[0]].values["POSITION"][:3]) if cams else np.zeros(3)
+                zenith = pos if np.linalg.norm(pos) > 0 else np.array([0.0, 1.0, 0.0])
+                raise_sun(self.lights[suns[0]].values, math.radians(degrees), zenith)
             self.render_frame()
             if max_frames is not None and self.frame - start >= max_frames:
                 break  # keep the back buffer readable for the caller
@@ -543,6 +561,26 @@ class Runtime:
 
     def __exit__(self, *exc):
         self.release()
+
+
+def raise_sun(values: dict, radians: float, zenith=(0.0, 1.0, 0.0)) -> None:
+    """Turn a directional light's DIRECTION (the way light travels) so the sun climbs by `radians`
+    towards `zenith`, keeping its azimuth."""
+    up = np.asarray(zenith, dtype=float)
+    up = up / np.linalg.norm(up)
+    to_sun = -np.array(values["DIRECTION"][:3], dtype=float)
+    to_sun /= np.linalg.norm(to_sun)
+    elevation = math.asin(max(-1.0, min(1.0, float(to_sun @ up))))
+    horizontal = to_sun - (to_sun @ up) * up
+    norm = np.linalg.norm(horizontal)
+    if norm < 1e-9:  # the sun at the zenith or nadir: any azimuth will do
+        horizontal = np.cross(up, [1.0, 0.0, 0.0] if abs(up[0]) < 0.9 else [0.0, 0.0, 1.0])
+        norm = np.linalg.norm(horizontal)
+    horizontal = horizontal / norm
+    elevation = max(-math.pi / 2, min(math.pi / 2, elevation + radians))
+    to_sun = horizontal * math.cos(elevation) + up * math.sin(elevation)
+    values["DIRECTION"] = (*(-to_sun), 0.0)
+    values["NORMALIZED_DIRECTION"] = values["DIRECTION"]
 
 
 def _colour_mask(fbo, mask: tuple) -> None:

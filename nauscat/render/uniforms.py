@@ -157,6 +157,8 @@ def make_getter(v: m.ValueOf, project: m.Project, runtime) -> Getter:
             return lambda dc: dc.pass_.values[comp]
         return lambda dc: runtime.pass_by_full_name(ctx_name).values[comp]
     if t == "RENDER_TARGET":
+        if current and comp == "SIZE":  # the real size, also for targets that follow the output
+            return lambda dc: dc.viewport["ABSOLUTE_SIZE"] if dc.render_target else (0, 0)
         if current:
             return lambda dc: dc.render_target.values[comp] if dc.render_target else (0, 0)
         return lambda dc: project.render_target(ctx_name).values[comp]
