@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from nauscat.render.runtime import orbit
+from nauscat.render.runtime import orbit, raise_sun
 from tests.conftest import REPO
 
 DEMO = str(REPO / "projects" / "demo" / "earth.xml")
@@ -28,6 +28,17 @@ def test_orbit_keeps_distance_and_looks_at_the_centre():
     assert math.asin((pos - centre)[1] / np.linalg.norm(pos - centre)) == pytest.approx(0.3)
     orbit(values, 0.0, 10.0)  # elevation is clamped short of the pole, so UP never degenerates
     assert values["POSITION"][1] < np.linalg.norm(pos - centre)
+
+
+def test_raise_sun_about_the_cameras_zenith_keeps_the_azimuth():
+    e = math.radians(2)
+    values = {"DIRECTION": (-math.cos(e), 0.0, -math.sin(e), 0.0)}  # sun towards +x, zenith +z
+    raise_sun(values, math.radians(10), zenith=(0.0, 0.0, 10.01))
+    to_sun = -np.array(values["DIRECTION"][:3])
+    assert math.degrees(math.asin(to_sun[2])) == pytest.approx(12.0)
+    assert to_sun[1] == pytest.approx(0.0, abs=1e-12) and to_sun[0] > 0
+    raise_sun(values, math.radians(200), zenith=(0.0, 0.0, 1.0))  # clamped at the zenith
+    np.testing.assert_allclose(-np.array(values["DIRECTION"][:3]), [0, 0, 1], atol=1e-12)
 
 
 @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
