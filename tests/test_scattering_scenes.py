@@ -1,8 +1,9 @@
 """The scattering scenes rendered headless at small sizes: physical properties of the images, no
 NaN/Inf anywhere, and small golden images.
 
-Colours are read from the `radiance` float target (display values for the ports that tone-map in
-their shaders, linear radiance for the GPU Gems demo) or from the 8-bit output."""
+Each pass writes its own float target (`ground`, `sky`, and `space` in the GPU Gems demo): display
+values for the ports that tone-map in their shaders, linear radiance for the demo. Whole-image colours
+are read from the 8-bit output."""
 from __future__ import annotations
 
 import math
@@ -26,7 +27,7 @@ SUNRISE_PORTS = ["unity", "unity-perpixel", "gpugems"]
 N = 64  # test image size
 
 
-def render(runtime_factory, path, pipeline, size=(N, N), keep=("radiance",), tweak=None):
+def render(runtime_factory, path, pipeline, size=(N, N), keep=(), tweak=None):
     project = nauscat.load(str(path))
     rt = runtime_factory(project, size=size, pipeline=pipeline,
                          keep=tuple(project.find_attachment(k) for k in keep))
@@ -63,8 +64,8 @@ def sphere_hit(origin, rays, radius):
 
 @pytest.mark.parametrize("port", ["unity", "nau"])
 def test_planet_disc_matches_the_camera_projection(runtime_factory, port):
-    rt = render(runtime_factory, SPACE / f"{port}.xml", "globe", keep=("depth",))
-    depth = rt.read("depth")[..., 0]
+    rt = render(runtime_factory, SPACE / f"{port}.xml", "globe")
+    depth = rt.read("groundDepth")[..., 0]
     cam = rt.cameras["Globe"].values
     d = math.dist(cam["POSITION"][:3], (0, 0, 0))
     # a sphere of radius 10 seen from distance d spans asin(10/d); perspective maps it to tan()
@@ -115,7 +116,7 @@ def test_nau_ground_is_plain_lambert_without_atmospheric_tint(runtime_factory, t
     results = {}
     for port in ("nau", "unity"):
         rt = render(runtime_factory, tmp_path / "projects" / "earth-from-space" / f"{port}.xml", "globe", size=size)
-        results[port] = (rt.read("radiance")[..., :3].astype(np.float64), rt)
+        results[port] = (rt.read("ground")[..., :3].astype(np.float64), rt)
     radiance, rt = results["nau"]
     cam = rt.cameras["Globe"].values
     rays = pixel_rays(cam, size)
@@ -139,12 +140,14 @@ def test_space_atmosphere_switch_follows_the_camera(runtime_factory):
     rt = render(runtime_factory, SPACE / "unity.xml", "globe", tweak=inside)
     run = next(r for r in rt._runs if r.pass_.name == "sky")
     (switch, items), = run.items.items()
-    assert switch == (False, True) and items[0].material.name == "Unity::SkyFromAtmosphere"
+    # maps: the planet's depth (always), SkyFromSpace (outside), SkyFromAtmosphere (inside)
+    assert switch == (True, False, True)
+    assert [i.material.name for i in items] == ["Unity::depthOnly", "Unity::SkyFromAtmosphere"]
     sky = rt.read()[: N // 3, :, :3].astype(float).mean(axis=(0, 1))
     assert sky[2] > sky[0]  # a blue sky seen from inside
     rt.cameras["Globe"].values.update(POSITION=(0.0, 4.0, 30.0, 1.0), VIEW=(0.0, -0.13, -0.99, 0.0))
     rt.render()
-    assert set(run.items) == {(False, True), (True, False)}
+    assert set(run.items) == {(True, False, True), (True, True, False)}
 
 
 # ------------------------------------------------------------------------------------- sunrise
@@ -169,7 +172,7 @@ def test_zenith_is_blue_and_the_sky_brighter_towards_the_sun(runtime_factory, po
         return tweak
 
     up = render(runtime_factory, SUNRISE / f"{port}.xml", "high", tweak=look((0, 0, 1), (1, 0, 0)))
-    zenith = up.read("radiance")[N // 2 - 2:N // 2 + 2, N // 2 - 2:N // 2 + 2, :3].mean(axis=(0, 1))
+    zenith = up.read()[N // 2 - 2:N // 2 + 2, N // 2 - 2:N // 2 + 2, :3].astype(float).mean(axis=(0, 1))
     assert zenith[2] > zenith[1] > zenith[0], zenith
     e = math.radians(20)
     towards = render(runtime_factory, SUNRISE / f"{port}.xml", "high",
@@ -177,8 +180,8 @@ def test_zenith_is_blue_and_the_sky_brighter_towards_the_sun(runtime_factory, po
     away = render(runtime_factory, SUNRISE / f"{port}.xml", "high",
                   tweak=look((-math.cos(e), 0, math.sin(e)), (0, 0, 1)))
     centre = slice(N // 2 - 4, N // 2 + 4)
-    bright_towards = towards.read("radiance")[centre, centre, :3].sum()
-    bright_away = away.read("radiance")[centre, centre, :3].sum()
+    bright_towards = towards.read()[centre, centre, :3].astype(float).sum()
+    bright_away = away.read()[centre, centre, :3].astype(float).sum()
     assert bright_towards > 1.2 * bright_away
 
 
@@ -194,7 +197,7 @@ def test_sunrise_horizon_is_redder_and_the_sky_darker_before_it(runtime_factory,
     sky = elevation > -1.5
 
     def ratio(rt):
-        c = rt.read("radiance")[..., :3].astype(np.float64)[near_horizon].mean(axis=0)
+        c = rt.read()[..., :3].astype(np.float64)[near_horizon].mean(axis=0)
         return c[0] / max(c[2], 1e-9)
 
     assert near_horizon.sum() >= 10
@@ -212,10 +215,13 @@ ALL_SCENES = [(SPACE / f"{p}.xml", pl) for p in SPACE_PORTS for pl in ("globe", 
 @pytest.mark.parametrize("path, pipeline", ALL_SCENES, ids=[f"{p.parent.name}/{p.stem}:{pl}" for p, pl in ALL_SCENES])
 def test_no_nan_or_inf_in_any_float_target(runtime_factory, path, pipeline):
     rt = render(runtime_factory, path, pipeline, size=(48, 48))
-    radiance = rt.read("radiance")
-    assert radiance.dtype == np.float32
-    assert np.isfinite(radiance).all(), f"{(~np.isfinite(radiance)).sum()} non-finite values"
-    assert radiance[..., :3].max() > 0.05  # and something was drawn
+    floats = [name for name in rt.targets() if name != "output" and rt.read(name).dtype == np.float32
+              and not name.endswith("Depth")]
+    assert {n.partition("::")[2] for n in floats} >= {"ground", "sky"}
+    for name in floats:
+        values = rt.read(name)
+        assert np.isfinite(values).all(), f"{name}: {(~np.isfinite(values)).sum()} non-finite values"
+    assert max(rt.read(n)[..., :3].max() for n in floats) > 0.05  # and something was drawn
 
 
 GOLDEN_SCENES = [(SPACE, "unity", "globe"), (SPACE, "nau", "globe"), (SPACE, "gpugems", "close"),

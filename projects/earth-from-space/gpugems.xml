@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky into a float target, then tonemap. O'Neil's own demo: all six shaders (stars behind through SpaceFrom*), ESun 20, HDR pass with exposure 2. -->
+<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky each into a float target, then tonemap composes them to the output. O'Neil's own demo: all six shaders (stars behind through SpaceFrom*), ESun 20, HDR pass with exposure 2. -->
 <project name="Earth from space (GPU Gems 2 demo)" width="512" height="512">
 	<assets>
 		<constants>
@@ -85,7 +85,7 @@
 				<scenes><scene name="Stars" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="spaceRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromAtmosphere" cameraInside="fOuterRadius" />
@@ -95,29 +95,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="groundRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="skyRT" fromLibrary="GPUGems" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="tonemap" fromLibrary="GPUGems" />
+				<material name="compose" fromLibrary="GPUGems" />
 			</pass>
 		</pipeline>
 		<!-- Figure 7 -->
@@ -126,7 +123,7 @@
 				<scenes><scene name="Stars" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="spaceRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromAtmosphere" cameraInside="fOuterRadius" />
@@ -136,29 +133,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="groundRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="skyRT" fromLibrary="GPUGems" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="tonemap" fromLibrary="GPUGems" />
+				<material name="compose" fromLibrary="GPUGems" />
 			</pass>
 		</pipeline>
 	</pipelines>

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky into a float target, then tonemap. The 2016 Nau3D port: space view only; the Earth with a plain lit shader, no atmosphere on it. -->
+<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky each into a float target, then tonemap composes them to the output. The 2016 Nau3D port: space view only; the Earth with a plain lit shader, no atmosphere on it. -->
 <project name="Earth from space (2016 Nau3D port)" width="512" height="512">
 	<assets>
 		<constants>
@@ -80,25 +80,24 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="Nau2016" />
+				<renderTarget name="groundRT" fromLibrary="Nau2016" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="PlainLit" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Nau2016" />
+				<renderTarget name="skyRT" fromLibrary="Nau2016" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Nau2016" toMaterial="SkyFromSpace" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Nau2016" />
+				<material name="compose" fromLibrary="Nau2016" />
 			</pass>
 		</pipeline>
 		<!-- Figure 7 -->
@@ -107,25 +106,24 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="Nau2016" />
+				<renderTarget name="groundRT" fromLibrary="Nau2016" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="PlainLit" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Nau2016" />
+				<renderTarget name="skyRT" fromLibrary="Nau2016" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Nau2016" toMaterial="SkyFromSpace" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Nau2016" />
+				<material name="compose" fromLibrary="Nau2016" />
 			</pass>
 		</pipeline>
 	</pipelines>

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky into a float target, then tonemap. The Unity port's math evaluated per pixel; -D SAMPLES=N sets the sample count. -->
+<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky each into a float target, then tonemap composes them to the output. The Unity port's math evaluated per pixel; -D SAMPLES=N sets the sample count. -->
 <project name="Earth from space (Unity port, per pixel)" width="512" height="512">
 	<assets>
 		<constants>
@@ -80,27 +80,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="groundRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="skyRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="UnityPerPixel" />
+				<material name="compose" fromLibrary="UnityPerPixel" />
 			</pass>
 		</pipeline>
 		<!-- Figure 7 -->
@@ -109,27 +108,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="groundRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="skyRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="UnityPerPixel" />
+				<material name="compose" fromLibrary="UnityPerPixel" />
 			</pass>
 		</pipeline>
 	</pipelines>

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky into a float target, then tonemap. Unity port: per vertex, 2 samples, tone mapping in the shaders (exposure 0.8), ESun 15 as in its EarthFromSpace prefab. Ground and sky switch between FromSpace and FromAtmosphere at the outer radius. -->
+<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky each into a float target, then tonemap composes them to the output. Unity port: per vertex, 2 samples, tone mapping in the shaders (exposure 0.8), ESun 15 as in its EarthFromSpace prefab. Ground and sky switch between FromSpace and FromAtmosphere at the outer radius. -->
 <project name="Earth from space (Unity port)" width="512" height="512">
 	<assets>
 		<constants>
@@ -80,27 +80,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="groundRT" fromLibrary="Unity" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Globe" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="skyRT" fromLibrary="Unity" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Unity" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Unity" />
+				<material name="compose" fromLibrary="Unity" />
 			</pass>
 		</pipeline>
 		<!-- Figure 7 -->
@@ -109,27 +108,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="groundRT" fromLibrary="Unity" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Close" />
 				<lights><light name="Sun" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="skyRT" fromLibrary="Unity" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Unity" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Unity" />
+				<material name="compose" fromLibrary="Unity" />
 			</pass>
 		</pipeline>
 	</pipelines>

@@ -83,7 +83,7 @@
 				<scenes><scene name="Stars" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="spaceRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromAtmosphere" cameraInside="fOuterRadius" />
@@ -93,29 +93,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="groundRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="skyRT" fromLibrary="GPUGems" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="tonemap" fromLibrary="GPUGems" />
+				<material name="compose" fromLibrary="GPUGems" />
 			</pass>
 		</pipeline>
 		<pipeline name="rising">
@@ -123,7 +120,7 @@
 				<scenes><scene name="Stars" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="spaceRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromAtmosphere" cameraInside="fOuterRadius" />
@@ -133,29 +130,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="groundRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="skyRT" fromLibrary="GPUGems" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="tonemap" fromLibrary="GPUGems" />
+				<material name="compose" fromLibrary="GPUGems" />
 			</pass>
 		</pipeline>
 		<pipeline name="high">
@@ -163,7 +157,7 @@
 				<scenes><scene name="Stars" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="spaceRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="stars" toLibrary="GPUGems" toMaterial="SpaceFromAtmosphere" cameraInside="fOuterRadius" />
@@ -173,29 +167,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="groundRT" fromLibrary="GPUGems" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="GPUGems" />
+				<renderTarget name="skyRT" fromLibrary="GPUGems" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="GPUGems" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="GPUGems" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="tonemap" fromLibrary="GPUGems" />
+				<material name="compose" fromLibrary="GPUGems" />
 			</pass>
 		</pipeline>
 	</pipelines>

@@ -78,27 +78,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="groundRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="skyRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="UnityPerPixel" />
+				<material name="compose" fromLibrary="UnityPerPixel" />
 			</pass>
 		</pipeline>
 		<pipeline name="rising">
@@ -106,27 +105,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="groundRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="skyRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="UnityPerPixel" />
+				<material name="compose" fromLibrary="UnityPerPixel" />
 			</pass>
 		</pipeline>
 		<pipeline name="high">
@@ -134,27 +132,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="groundRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="UnityPerPixel" />
+				<renderTarget name="skyRT" fromLibrary="UnityPerPixel" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="UnityPerPixel" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="UnityPerPixel" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="UnityPerPixel" />
+				<material name="compose" fromLibrary="UnityPerPixel" />
 			</pass>
 		</pipeline>
 	</pipelines>

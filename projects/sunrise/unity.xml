@@ -78,27 +78,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="groundRT" fromLibrary="Unity" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunBelow" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="skyRT" fromLibrary="Unity" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Unity" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Unity" />
+				<material name="compose" fromLibrary="Unity" />
 			</pass>
 		</pipeline>
 		<pipeline name="rising">
@@ -106,27 +105,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="groundRT" fromLibrary="Unity" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="skyRT" fromLibrary="Unity" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Unity" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Unity" />
+				<material name="compose" fromLibrary="Unity" />
 			</pass>
 		</pipeline>
 		<pipeline name="high">
@@ -134,27 +132,26 @@
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="groundRT" fromLibrary="Unity" />
 				<materialMaps>
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="earth" toLibrary="Unity" toMaterial="GroundFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="default" name="sky">
-				<scenes><scene name="Atmosphere" /></scenes>
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunHigh" /></lights>
-				<COLOR_CLEAR value="false" />
-				<DEPTH_CLEAR value="false" />
-				<renderTarget name="hdr" fromLibrary="Unity" />
+				<renderTarget name="skyRT" fromLibrary="Unity" />
 				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Unity" toMaterial="depthOnly" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromSpace" cameraOutside="fOuterRadius" />
 					<map fromMaterial="atmosphere" toLibrary="Unity" toMaterial="SkyFromAtmosphere" cameraInside="fOuterRadius" />
 				</materialMaps>
 			</pass>
 			<pass class="quad" name="tonemap">
 				<viewport name="Main" />
-				<material name="copy" fromLibrary="Unity" />
+				<material name="compose" fromLibrary="Unity" />
 			</pass>
 		</pipeline>
 	</pipelines>

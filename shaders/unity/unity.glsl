@@ -3,7 +3,8 @@ uniform float fExposure;  // Unity's m_hdrExposure (0.8 by default): tone mappin
 
 vec3 unityToneMap(vec3 colour) { return 1.0 - exp(-colour * fExposure); }
 
-// both phase functions (the Cg behaviour), then the tone map; SkyFromSpace puts blue in alpha
+// both phase functions (the Cg behaviour), then the tone map; SkyFromSpace puts blue in alpha, which
+// Unity blends with (SrcAlpha, OneMinusSrcAlpha): the compose pass does that blend here
 vec4 unitySky(vec3 c0, vec3 c1, vec3 v3Direction, bool alphaFromBlue) {
     float fCos = dot(oneilLightPos(), v3Direction) / length(v3Direction);
     float fCos2 = fCos * fCos;
