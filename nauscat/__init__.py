@@ -4,6 +4,7 @@ scattering shaders.
     project = nauscat.load("projects/demo/demo.xml")
     with nauscat.Runtime(project, size=(256, 256)) as rt:
         image = rt.render().read()          # (H, W, 4) uint8, top row first
+    result = nauscat.compare("a.xml", "b.xml")   # pass-by-pass comparison of two ports
 """
 from __future__ import annotations
 
@@ -20,8 +21,12 @@ def __getattr__(name):
         from .render.runtime import Runtime
 
         return Runtime
+    if name in ("compare", "Comparison", "Tolerance", "Mapping"):
+        from . import comparison
+
+        return getattr(comparison, name)
     raise AttributeError(name)
 
 
-__all__ = ["load", "load_library", "make_plan", "Runtime", "NauscatError", "LoadError", "ShaderError", "GLError",
-           "Diagnostic", "Location", "__version__"]
+__all__ = ["load", "load_library", "make_plan", "Runtime", "compare", "Comparison", "Tolerance", "Mapping",
+           "NauscatError", "LoadError", "ShaderError", "GLError", "Diagnostic", "Location", "__version__"]

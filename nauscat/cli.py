@@ -6,10 +6,9 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
 import time
 
-from .errors import Diagnostic, GLError, NauscatError
+from .errors import Diagnostic, NauscatError
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_GL = 0, 2, 3
 
@@ -76,6 +75,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--pipeline")
     p.add_argument("--lenient", action="store_true")
 
+    c = sub.add_parser("capture", help="render and save every pass's outputs (.npy + PNG + manifest.json)")
+    c.add_argument("project", help="PROJECT.xml, or PROJECT.xml#PIPELINE")
+    c.add_argument("-o", "--output", required=True, help="folder to write")
+    c.add_argument("--size", type=_size)
+    c.add_argument("--frames", type=_positive, default=1, help="frames to render; the last one is captured")
+    c.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE")
+
+    d = sub.add_parser("diff", help="compare two ports pass by pass (projects, PROJECT.xml#PIPELINE, or captures)")
+    d.add_argument("a", help="reference: PROJECT.xml, PROJECT.xml#PIPELINE or a capture folder")
+    d.add_argument("b", help="the port to check, same forms")
+    d.add_argument("-o", "--output", help="report folder (report.html, report.json, junit.xml)")
+    d.add_argument("--map", help="JSON mapping of pass (and output) names when the ports name them differently")
+    d.add_argument("--tolerance", action="append", default=[], metavar="[PASS[.OUTPUT]=]VALUE",
+                   help="failure threshold per channel (8-bit outputs in [0, 1]); repeat for per-pass values")
+    d.add_argument("--warn", type=float, help="warning threshold (default: the failure threshold)")
+    d.add_argument("--fail-percent", type=float, default=0.0, help="share of pixels allowed over the threshold")
+    d.add_argument("--size", type=_size, help="render both at this size (default: A's)")
+    d.add_argument("--frames", type=_positive, default=1)
+    d.add_argument("--no-flip", action="store_true", help="skip FLIP on the displayable outputs")
+    d.add_argument("--own-cameras", action="store_true", help="do not give B the camera values of A")
+
     sub.add_parser("info", help="print the OpenGL renderer, version and EGL devices")
     return parser
 
@@ -109,6 +129,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into head & co.: stop quietly
+        sys.stdout = open(os.devnull, "w")
+        return EXIT_OK
     except MemoryError:
         print("error: out of memory", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -147,44 +170,9 @@ def cmd_plan(args) -> int:
     return EXIT_OK
 
 
-def write_png_atomic(path: str, image) -> None:
-    """Write through a temporary file in the same folder, then rename: never a half-written PNG."""
-    from PIL import Image
-
-    folder = os.path.dirname(os.path.abspath(path)) or "."
-    if not os.path.isdir(folder):
-        raise NauscatError(f"cannot write {path}: folder {folder} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=".nauscat-", suffix=".png", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            Image.fromarray(image).save(fh, format="PNG")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def to_display(image):
-    """8-bit RGBA (or grey/RG padded) for a PNG: floats are clamped to [0, 1]."""
-    import numpy as np
-
-    arr = np.asarray(image)
-    if arr.dtype != np.uint8:
-        if np.issubdtype(arr.dtype, np.floating):
-            arr = np.nan_to_num(arr.astype(np.float32), nan=0.0, posinf=1.0, neginf=0.0)
-            arr = (np.clip(arr, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
-        else:
-            arr = np.clip(arr, 0, 255).astype(np.uint8)
-    c = arr.shape[2]
-    if c == 1:
-        arr = np.repeat(arr, 3, axis=2)
-    elif c == 2:
-        arr = np.concatenate([arr, np.zeros_like(arr[..., :1])], axis=2)
-    return arr
-
-
 def cmd_render(args) -> int:
+    from .files import write_png
+    from .images import to_display
     from .project.loader import load
     from .render.runtime import Runtime
 
@@ -217,7 +205,8 @@ def cmd_render(args) -> int:
             runtime.render(args.frames)
         if args.output:
             image = runtime.read(keep[0] if keep else "output")
-            write_png_atomic(args.output, to_display(image))
+            write_png(args.output, to_display(image, depth=bool(keep) and keep[0].endswith("Depth"),
+                                                     keep_alpha=True))
         _print_diagnostics(project.diagnostics + runtime.diagnostics)
         renderer = runtime.ctx.info["GL_RENDERER"]
         if args.output:
@@ -247,4 +236,67 @@ def cmd_info(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info}
+def cmd_capture(args) -> int:
+    from .comparison import _split
+    from .project.loader import load
+    from .render.capture import capture, save
+
+    path, pipeline = _split(args.project)
+    project = load(path, defines=dict(args.define))
+    if pipeline and pipeline not in [p.name for p in project.pipelines]:
+        raise NauscatError(f"no pipeline '{pipeline}'; pipelines: {', '.join(p.name for p in project.pipelines)}")
+    cap = capture(project, size=args.size, frames=args.frames, pipeline=pipeline)
+    manifest = save(cap, args.output)
+    ran = [p for p in cap.passes if p.status == "ran"]
+    for p in cap.passes:
+        outs = ", ".join(f"{n} {a.shape[1]}x{a.shape[0]}x{a.shape[2]} {a.dtype}" for n, a in p.outputs.items())
+        timing = f"{1000 * p.seconds:.2f} ms" if p.seconds is not None else p.status
+        print(f"  {p.name:<16} {timing:>10}  {outs or p.reason}")
+    print(f"captured {len(ran)} pass(es) of '{cap.info['pipeline']}' into {args.output} ({manifest}) on "
+          f"{cap.info['gl_renderer']}")
+    return EXIT_OK
+
+
+def _tolerances(args):
+    from .comparison import Tolerance
+
+    default, per_pass = None, {}
+    for item in args.tolerance:
+        key, sep, value = item.rpartition("=")
+        try:
+            number = float(value)
+        except ValueError:
+            raise NauscatError(f"--tolerance '{item}': '{value}' is not a number") from None
+        if sep:
+            per_pass[key] = number
+        else:
+            default = number
+    fail = default if default is not None else 1e-6
+    base = Tolerance(fail=fail, warn=args.warn if args.warn is not None else fail, fail_percent=args.fail_percent)
+    return base, {k: Tolerance(fail=v, warn=min(v, base.warn) if args.warn is not None else v,
+                               fail_percent=args.fail_percent) for k, v in per_pass.items()}
+
+
+def cmd_diff(args) -> int:
+    from .comparison import compare
+    from .comparison import report
+
+    try:
+        tolerance, per_pass = _tolerances(args)
+        result = compare(args.a, args.b, size=args.size, frames=args.frames, mapping=args.map,
+                         tolerance=tolerance, per_pass=per_pass, flip=not args.no_flip,
+                         same_camera=not args.own_cameras)
+        print(result.table())
+        if args.output:
+            paths = report.write(result, args.output)
+            print(f"report: {paths['html']} (also report.json, junit.xml)")
+    except NauscatError as exc:  # idiff's convention: 4 for I/O or input errors
+        _print_diagnostics(exc.diagnostics)
+        return 4
+    words = {0: "all outputs within tolerance", 1: "warnings only", 2: "failures", 3: "shapes differ"}
+    print(f"exit {result.exit_code}: {words[result.exit_code]}")
+    return result.exit_code
+
+
+COMMANDS = {"render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
+            "capture": cmd_capture, "diff": cmd_diff}

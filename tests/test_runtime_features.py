@@ -247,7 +247,7 @@ def test_uniform_semantics_camera_light_viewport_pass(write_files, runtime_facto
       </materials>
     </materialLib>
     """
-    xml = f"""
+    xml = """
     <?xml version="1.0" ?>
     <project name="semantics" width=8 height=8>
       <assets>

@@ -99,11 +99,10 @@ class Window:
 def egl_devices() -> list[str]:
     """Names of the EGL devices visible through glcontext, or an explanation."""
     try:
-        import glcontext.egl as egl_backend  # noqa: F401
+        import moderngl
     except Exception as exc:
-        return [f"(glcontext EGL backend unavailable: {exc})"]
+        return [f"(moderngl unavailable: {exc})"]
     out = []
-    import moderngl
 
     for index in range(8):
         try:

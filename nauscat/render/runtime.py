@@ -126,17 +126,35 @@ class Runtime:
         return self.ctx.framebuffer(color_attachments=[colour], depth_attachment=depth)
 
     # ------------------------------------------------------------------ frames
-    def render(self, frames: int = 1) -> "Runtime":
-        for _ in range(frames):
-            self.render_frame()
+    def prepare(self) -> "Runtime":
+        """Build every live pass's draw items now (compiling its programs), so that the first
+        frame's timings measure drawing, not shader compilation."""
+        for run in self._runs:
+            switch = self._conditions(run.pass_) if run.conditional else ()
+            if switch not in run.items:
+                run.items[switch] = self._build_items(run.pass_, switch)
         return self
 
-    def render_frame(self) -> None:
+    def render(self, frames: int = 1, observer=None) -> "Runtime":
+        """Render `frames` frames. `observer(pass_, seconds)` is called after every pass that runs
+        in the last frame; each such pass is then timed alone (ctx.finish() around it)."""
+        for i in range(frames):
+            self.render_frame(observer if i == frames - 1 else None)
+        return self
+
+    def render_frame(self, observer=None) -> None:
         ctx = self.ctx
         for run in self._runs:
             if not self._runs_this_frame(run.pass_):
                 continue
+            if observer is None:
+                self._execute(run)
+                continue
+            ctx.finish()
+            start = time.perf_counter()
             self._execute(run)
+            ctx.finish()
+            observer(run.pass_, time.perf_counter() - start)
         err = ctx.error
         if err != "GL_NO_ERROR":
             raise GLError(f"OpenGL reported {err} during frame {self.frame}")
@@ -476,6 +494,16 @@ class Runtime:
         return time.perf_counter() - self.start_time
 
     # ------------------------------------------------------------------ reading results
+    def pass_targets(self, p: m.Pass) -> list[str]:
+        """What pass `p` writes, as names `read` accepts: its attachments, or "output"."""
+        for run in self._runs:
+            if run.pass_ is p:
+                if run.target is None:
+                    return [OUTPUT]
+                tgt = run.target
+                return [c[0] for c in tgt.colours] + ([tgt.depth[0]] if tgt.depth else [])
+        return []
+
     def targets(self) -> list[str]:
         """Names `read` accepts: "output" and every attachment of the render targets in use."""
         names = [OUTPUT]

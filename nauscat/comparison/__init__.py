@@ -1,0 +1,66 @@
+"""The comparison harness (nauscat.compare): capture two ports of a pipeline and diff them pass by pass.
+
+    result = nauscat.compare("projects/earth-from-space/unity.xml", "projects/earth-from-space/nau.xml")
+    result.exit_code, result.first_divergent, result.result("ground", "ground").metrics.max_abs
+
+A source is a project file, `project.xml#pipeline`, a capture folder, a loaded Project, or a Capture."""
+from __future__ import annotations
+
+import os
+
+from ..errors import NauscatError
+from .diff import Comparison, Mapping, Tolerance, compare_captures
+
+__all__ = ["compare", "Comparison", "Mapping", "Tolerance", "resolve"]
+
+
+def _split(source: str) -> tuple[str, str | None]:
+    path, sep, pipeline = source.rpartition("#")
+    if sep and path.lower().endswith(".xml"):
+        return path, pipeline or None
+    return source, None
+
+
+def resolve(source, size=None, frames: int = 1, ctx=None, camera_overrides=None):
+    """Turn a source into (Capture, label, Project or None)."""
+    from ..project.loader import load
+    from ..project.model import Project
+    from ..render.capture import Capture, capture, load_capture
+
+    if isinstance(source, Capture):
+        return source, source.info.get("project", "capture"), None
+    pipeline = None
+    if isinstance(source, Project):
+        project, label = source, source.path
+    else:
+        path, pipeline = _split(str(source))
+        if os.path.isdir(path):
+            return load_capture(path), path, None
+        if not os.path.exists(path):
+            raise NauscatError(f"diff source not found: {path} (a project .xml, PROJECT.xml#PIPELINE or a capture "
+                               "folder)")
+        project, label = load(path), str(source)
+    if pipeline is not None and pipeline not in [p.name for p in project.pipelines]:
+        raise NauscatError(f"{label}: no pipeline '{pipeline}'; pipelines: "
+                           f"{', '.join(p.name for p in project.pipelines)}")
+    return capture(project, size=size, frames=frames, pipeline=pipeline, ctx=ctx,
+                   camera_overrides=camera_overrides), label, project
+
+
+def compare(a, b, *, size=None, frames: int = 1, mapping: Mapping | str | None = None,
+            tolerance: Tolerance | float = Tolerance(), per_pass: dict | None = None, flip: bool = True,
+            same_camera: bool = True, ctx=None) -> Comparison:
+    """Capture A and B at the same size (A's, unless `size`) and compare them pass by pass.
+    With `same_camera`, B's cameras take A's values where both projects name the same camera."""
+    if isinstance(tolerance, (int, float)):
+        tolerance = Tolerance(fail=float(tolerance), warn=float(tolerance))
+    if isinstance(mapping, str):
+        mapping = Mapping.load(mapping)
+    cap_a, label_a, project_a = resolve(a, size=size, frames=frames, ctx=ctx)
+    size = size or tuple(cap_a.info.get("size", ())) or None
+    overrides = None
+    if same_camera and project_a is not None:
+        keys = ("POSITION", "VIEW", "UP", "FOV", "NEAR", "FAR", "TYPE", "LEFT", "RIGHT", "TOP", "BOTTOM")
+        overrides = {n: {k: c.values[k] for k in keys} for n, c in project_a.cameras.items()}
+    cap_b, label_b, _ = resolve(b, size=size, frames=frames, ctx=ctx, camera_overrides=overrides)
+    return compare_captures(cap_a, cap_b, mapping, tolerance, per_pass, flip, label_a, label_b)
