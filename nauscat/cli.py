@@ -96,6 +96,15 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--no-flip", action="store_true", help="skip FLIP on the displayable outputs")
     d.add_argument("--own-cameras", action="store_true", help="do not give B the camera values of A")
 
+    ref = sub.add_parser("reference", help="the double-precision reference image of a project (numpy, no GL)")
+    ref.add_argument("project", help="PROJECT.xml or PROJECT.xml#PIPELINE: its camera, sun and atmosphere")
+    ref.add_argument("-o", "--output", required=True, help=".npy file: (H, W, 3) float64 linear radiance")
+    ref.add_argument("--size", type=_size, help="image size (default: the project's)")
+    ref.add_argument("--samples", type=_positive, default=128, help="samples along each view ray")
+    ref.add_argument("--sun-samples", type=_positive, default=64, help="samples along each ray towards the sun")
+    ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
+    ref.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE")
+
     sub.add_parser("info", help="print the OpenGL renderer, version and EGL devices")
     return parser
 
@@ -298,5 +307,30 @@ def cmd_diff(args) -> int:
     return result.exit_code
 
 
-COMMANDS = {"render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
+def cmd_reference(args) -> int:
+    import numpy as np
+
+    from .comparison import _split
+    from .files import atomic_write, write_png
+    from .images import to_display
+    from .project.loader import load
+    from .studies.reference import exposure_of, reference_image
+
+    if not args.output.endswith(".npy"):
+        raise NauscatError(f"output '{args.output}' must be a .npy file")
+    path, pipeline = _split(args.project)
+    project = load(path, defines=dict(args.define))
+    if pipeline and pipeline not in [p.name for p in project.pipelines]:
+        raise NauscatError(f"no pipeline '{pipeline}'; pipelines: {', '.join(p.name for p in project.pipelines)}")
+    t0 = time.perf_counter()
+    image = reference_image(project, pipeline, args.size, args.samples, args.sun_samples)
+    atomic_write(args.output, lambda fh: np.save(fh, image))
+    if args.png:
+        write_png(args.png, to_display((1.0 - np.exp(-exposure_of(project) * image)).astype(np.float32)))
+    h, w = image.shape[:2]
+    print(f"wrote {args.output} ({w}x{h}x3 float64, max {image.max():.4g}) in {time.perf_counter() - t0:.2f} s")
+    return EXIT_OK
+
+
+COMMANDS = {"reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
             "capture": cmd_capture, "diff": cmd_diff}

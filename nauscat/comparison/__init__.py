@@ -3,7 +3,8 @@
     result = nauscat.compare("projects/earth-from-space/unity.xml", "projects/earth-from-space/nau.xml")
     result.exit_code, result.first_divergent, result.result("ground", "ground").metrics.max_abs
 
-A source is a project file, `project.xml#pipeline`, a capture folder, a loaded Project, or a Capture."""
+A source is a project file, `project.xml#pipeline`, a capture folder, an image `.npy` (one pass
+'reference' with output 'radiance'), a loaded Project, or a Capture."""
 from __future__ import annotations
 
 import os
@@ -21,6 +22,25 @@ def _split(source: str) -> tuple[str, str | None]:
     return source, None
 
 
+def npy_capture(path: str):
+    """A lone image (e.g. `nauscat reference` output) as a one-pass capture: pass 'reference',
+    output 'radiance'; map a port's pass onto it with --map."""
+    import numpy as np
+
+    from ..render.capture import Capture, PassCapture
+
+    try:
+        arr = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise NauscatError(f"{path}: cannot read the array: {exc}") from None
+    if arr.ndim == 2:
+        arr = arr[..., None]
+    if arr.ndim != 3:
+        raise NauscatError(f"{path}: an image array is (H, W) or (H, W, C); this one is {arr.shape}")
+    return Capture([PassCapture("reference", "reference", None, {"radiance": arr})],
+                   {"size": [arr.shape[1], arr.shape[0]], "project": path})
+
+
 def resolve(source, size=None, frames: int = 1, ctx=None, camera_overrides=None):
     """Turn a source into (Capture, label, Project or None)."""
     from ..project.loader import load
@@ -36,6 +56,8 @@ def resolve(source, size=None, frames: int = 1, ctx=None, camera_overrides=None)
         path, pipeline = _split(str(source))
         if os.path.isdir(path):
             return load_capture(path), path, None
+        if path.endswith(".npy") and os.path.isfile(path):
+            return npy_capture(path), path, None
         if not os.path.exists(path):
             raise NauscatError(f"diff source not found: {path} (a project .xml, PROJECT.xml#PIPELINE or a capture "
                                "folder)")

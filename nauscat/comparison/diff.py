@@ -213,6 +213,11 @@ def _compare_output(name_a: str, name_b: str, arr_a: np.ndarray, arr_b: np.ndarr
                     flip: bool) -> OutputResult:
     res = OutputResult(name_a, name_b, PASS, tol, shape_a=tuple(arr_a.shape), shape_b=tuple(arr_b.shape),
                        dtype_a=str(arr_a.dtype), dtype_b=str(arr_b.dtype))
+    if arr_a.shape[:2] == arr_b.shape[:2] and arr_a.shape[2] != arr_b.shape[2]:
+        # RGBA against RGB (a port's target against a reference image): compare what both have
+        channels = min(arr_a.shape[2], arr_b.shape[2])
+        arr_a, arr_b = arr_a[..., :channels], arr_b[..., :channels]
+        res.note = f"compared the first {channels} channels ({res.shape_a[2]} against {res.shape_b[2]})"
     if arr_a.shape != arr_b.shape:
         res.status, res.note = SHAPE, f"shapes differ: {arr_a.shape} and {arr_b.shape}"
         return res
