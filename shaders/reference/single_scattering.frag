@@ -27,17 +27,45 @@ float density(vec3 p, float H) {
     return exp(-(length(p) - fInnerRadius) / H);
 }
 
-// the integral of the density from p towards the sun, to the top; -1 when the planet is in the way
+// the integral of the density from p towards the sun, to the top (shadowing is handled apart)
 float sunDepth(vec3 p, vec3 toSun, float H) {
-    vec2 ground = hitSphere(p, toSun, fInnerRadius);
-    if (ground.x <= ground.y && ground.x > 0.0)
-        return -1.0;
     float far = hitSphere(p, toSun, fOuterRadius).y;
     float step = far / float(nSunSamples);
     float sum = 0.0;
     for (int i = 0; i < nSunSamples; ++i)
         sum += density(p + toSun * ((float(i) + 0.5) * step), H);
     return sum * step;
+}
+
+// the planet's shadow along the view ray: the part of [o + t d] inside the cylinder of radius
+// fInnerRadius behind the planet (away from the sun). Returns (t_in, t_out), empty when t_out <= t_in.
+vec2 shadowInterval(vec3 o, vec3 d, vec3 toSun) {
+    vec3 op = o - dot(o, toSun) * toSun;
+    vec3 dp = d - dot(d, toSun) * toSun;
+    float a = dot(dp, dp);
+    float b = dot(op, dp);
+    float c = dot(op, op) - fInnerRadius * fInnerRadius;
+    vec2 t = vec2(1.0, -1.0);
+    if (a < 1e-12) {
+        if (c < 0.0) t = vec2(-1e30, 1e30);  // parallel to the axis, inside the cylinder
+    } else {
+        float disc = b * b - a * c;
+        if (disc > 0.0) {
+            float s = sqrt(disc);
+            t = vec2((-b - s) / a, (-b + s) / a);
+        }
+    }
+    // only the half behind the planet: (o + t d) . toSun < 0
+    float os = dot(o, toSun);
+    float ds = dot(d, toSun);
+    if (abs(ds) < 1e-12) {
+        if (os >= 0.0) t = vec2(1.0, -1.0);
+    } else if (ds > 0.0) {
+        t.y = min(t.y, -os / ds);
+    } else {
+        t.x = max(t.x, -os / ds);
+    }
+    return t;
 }
 
 void main() {
@@ -68,16 +96,20 @@ void main() {
     float pM = 3.0 / (8.0 * PI) * (1.0 - gu * gu) * (1.0 + mu * mu)
                / ((2.0 + gu * gu) * pow(1.0 + gu * gu - 2.0 * gu * mu, 1.5));
 
+    vec2 shadow = shadowInterval(origin, dir, toSun);
     float step = (end - start) / float(nSamples);
     float viewDepth = 0.0;
     vec3 sum = vec3(0.0);
     for (int i = 0; i < nSamples; ++i) {
-        vec3 p = origin + dir * (start + (float(i) + 0.5) * step);
+        float t0 = start + float(i) * step;
+        vec3 p = origin + dir * (t0 + 0.5 * step);
         float rho = density(p, H);
         viewDepth += 0.5 * rho * step;  // the optical depth to the middle of this step
-        float toSunDepth = sunDepth(p, toSun, H);
-        if (toSunDepth >= 0.0)
-            sum += rho * step * exp(-extinction * (viewDepth + toSunDepth));
+        // the lit share of this step: exact at the terminator, where a point test would band
+        float shaded = max(0.0, min(t0 + step, shadow.y) - max(t0, shadow.x));
+        float lit = 1.0 - shaded / step;
+        if (lit > 0.0)
+            sum += lit * rho * step * exp(-extinction * (viewDepth + sunDepth(p, toSun, H)));
         viewDepth += 0.5 * rho * step;
     }
     radiance = vec4(fESun * (betaR * pR + betaM * pM) * sum, 1.0);
