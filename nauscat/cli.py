@@ -60,6 +60,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--lenient", action="store_true", help="report unknown tags and missing files as warnings")
     r.add_argument("--strict", action="store_true", help="require well-formed XML")
     r.add_argument("--target", help="write this render-target attachment instead of the output")
+    r.add_argument("--error-budget", type=float, nargs="?", const=1.0, metavar="STEPS",
+                   help="choose the cheapest sample count / tessellation / Mie setting whose error after tone "
+                        "mapping stays within STEPS 8-bit steps of the reference (default 1); measured once, "
+                        "cached")
+    r.add_argument("--budget-sweep", choices=["quick", "full"], default="full",
+                   help="how many configurations --error-budget measures (default full)")
 
     v = sub.add_parser("validate", help="load and check a project without OpenGL")
     v.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE",
@@ -104,6 +110,15 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--sun-samples", type=_positive, default=64, help="samples along each ray towards the sun")
     ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
     ref.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE")
+
+    b = sub.add_parser("bench", help="speed against accuracy: sweep methods, samples, tessellation, sizes")
+    b.add_argument("--scene", choices=["earth-from-space", "sunrise", "all"], default="all")
+    b.add_argument("--size", type=_size, help="one image size instead of the sweep's sizes")
+    b.add_argument("--quick", action="store_true", help="a small sweep (4 sample counts, 64x64, 5 frames)")
+    b.add_argument("-o", "--output", required=True, help="folder for results.csv/json, front.md and the charts")
+    b.add_argument("--workers", type=_positive, help="processes (default: one per core; llvmpipe threads split)")
+    b.add_argument("--dask", metavar="SCHEDULER_ADDRESS", help="run the configurations on a Dask cluster")
+    b.add_argument("--frames", type=_positive, help="timed frames per configuration")
 
     sub.add_parser("info", help="print the OpenGL renderer, version and EGL devices")
     return parser
@@ -190,7 +205,10 @@ def cmd_render(args) -> int:
     if args.output and not args.output.lower().endswith(".png"):
         raise NauscatError(f"output '{args.output}' must be a .png file")
     t0 = time.perf_counter()
-    project = load(args.project, lenient=args.lenient, strict=args.strict, defines=dict(args.define))
+    defines = dict(args.define)
+    if args.error_budget is not None:
+        defines.update(_budget_choice(args))
+    project = load(args.project, lenient=args.lenient, strict=args.strict, defines=defines)
     if args.pipeline and args.pipeline not in [p.name for p in project.pipelines]:
         names = ", ".join(p.name for p in project.pipelines)
         raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}")
@@ -224,6 +242,41 @@ def cmd_render(args) -> int:
                   f"{time.perf_counter() - t0:.2f} s on {renderer}")
     finally:
         runtime.release()
+    return EXIT_OK
+
+
+def _budget_choice(args) -> dict:
+    from .project.loader import load
+    from .studies import bench
+
+    project = load(args.project)
+    pipeline = args.pipeline or project.active_pipeline
+    size = args.size or (project.width, project.height)
+    table = bench.budget_table(args.project, pipeline, size, quick=args.budget_sweep == "quick")
+    pick, why = bench.choose(table, args.error_budget)
+    if pick is None:
+        raise NauscatError(f"--error-budget {args.error_budget:g}: {why}")
+    print(f"error budget: chose {why}", file=sys.stderr)
+    return bench.Config(**{k: (tuple(v) if k == "size" else v) for k, v in pick.items()
+                           if k in bench.Config.__dataclass_fields__}).defines()
+
+
+def cmd_bench(args) -> int:
+    from .studies import bench
+
+    scenes = ("earth-from-space", "sunrise") if args.scene == "all" else (args.scene,)
+    plan = bench.QUICK if args.quick else bench.FULL
+    configs = bench.sweep(scenes, quick=args.quick, sizes=[args.size] if args.size else None)
+    meta = bench.machine()
+    meta.update(quick=args.quick, configurations=len(configs), workers=args.workers, dask=args.dask)
+    t0 = time.perf_counter()
+    results = bench.run_sweep(configs, args.frames or plan["frames"], plan["warmup"], workers=args.workers,
+                              dask_address=args.dask)
+    meta["seconds"] = time.perf_counter() - t0
+    paths = bench.write_results(results, args.output, meta)
+    print(bench.front_table(results))
+    print(f"{len(results)} configurations in {meta['seconds']:.0f} s on {meta.get('gl_renderer')}; "
+          f"wrote {', '.join(os.path.basename(p) for p in paths.values())} to {args.output}")
     return EXIT_OK
 
 
@@ -332,5 +385,5 @@ def cmd_reference(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
+COMMANDS = {"bench": cmd_bench, "reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
             "capture": cmd_capture, "diff": cmd_diff}

@@ -1,11 +1,13 @@
 <?xml version="1.0" ?>
-<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6) and 'close' (Figure 7). Passes: ground and sky each into a float target, then tonemap composes them to the output. The 2016 Nau3D port: space view only; the Earth with a plain lit shader, no atmosphere on it. -->
+<!-- The Earth (radius 10) inside its atmosphere (10.25) seen from space; pipelines 'globe' (the seed's Figure 6), 'close' (Figure 7) and 'limb' (the lit limb up close). Passes: ground and sky each into a float target, then tonemap composes them to the output. The 2016 Nau3D port: space view only; the Earth with a plain lit shader, no atmosphere on it. -->
 <project name="Earth from space (2016 Nau3D port)" width="512" height="512">
 	<assets>
 		<constants>
 			<constant name="INNER" value="10.0" />  <!-- the planet's radius (planet units) -->
 			<constant name="OUTER" value="10.25" />  <!-- the top of the atmosphere: 2.5 % thicker, as O'Neil's fit needs -->
 			<constant name="SCALE_DEPTH" value="0.25" />  <!-- Rayleigh scale depth, a fraction of the thickness -->
+			<constant name="KR" value="0.0025" />  <!-- Rayleigh constant -->
+			<constant name="KM" value="0.0010" />  <!-- Mie constant (-D KM=0: no Mie) -->
 			<constant name="SAMPLES" value="2" />  <!-- samples per ray, as the original; -D SAMPLES=10 for more -->
 			<constant name="EARTH_SLICES" value="96" />  <!-- tessellation: per-vertex scattering depends on it -->
 			<constant name="EARTH_STACKS" value="64" />
@@ -16,8 +18,8 @@
 			<attribute type="RENDERER" name="fInnerRadius" data="FLOAT" value="INNER" />
 			<attribute type="RENDERER" name="fOuterRadius" data="FLOAT" value="OUTER" />
 			<attribute type="RENDERER" name="fScaleDepth" data="FLOAT" value="SCALE_DEPTH" />
-			<attribute type="RENDERER" name="fKr" data="FLOAT" value="0.0025" />
-			<attribute type="RENDERER" name="fKm" data="FLOAT" value="0.0010" />
+			<attribute type="RENDERER" name="fKr" data="FLOAT" value="KR" />
+			<attribute type="RENDERER" name="fKm" data="FLOAT" value="KM" />
 			<attribute type="RENDERER" name="fESun" data="FLOAT" value="15.0" />
 			<attribute type="RENDERER" name="g" data="FLOAT" value="-0.990" />
 			<attribute type="RENDERER" name="v3Wavelength" data="VEC3" x="0.650" y="0.570" z="0.475" />
@@ -61,6 +63,16 @@
 				<FAR value="200" />
 				<POSITION x="0" y="1.5" z="13.2" />
 				<LOOK_AT_POINT x="9" y="1" z="0" />
+			</camera>
+			<!-- just outside the atmosphere, looking along the lit limb: the sky fills the frame (the view the speed/accuracy bench measures) -->
+			<camera name="Limb">
+				<viewport name="Main" />
+				<TYPE value="PERSPECTIVE" />
+				<FOV value="20" />
+				<NEAR value="0.1" />
+				<FAR value="200" />
+				<POSITION x="0" y="0" z="10.5" />
+				<VIEW x="0" y="0.965" z="-0.2622" />
 			</camera>
 		</cameras>
 		<lights>
@@ -114,6 +126,32 @@
 			<pass class="default" name="sky">
 				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
 				<camera name="Close" />
+				<lights><light name="Sun" /></lights>
+				<renderTarget name="skyRT" fromLibrary="Nau2016" />
+				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="depthOnly" />
+					<map fromMaterial="atmosphere" toLibrary="Nau2016" toMaterial="SkyFromSpace" />
+				</materialMaps>
+			</pass>
+			<pass class="quad" name="tonemap">
+				<viewport name="Main" />
+				<material name="compose" fromLibrary="Nau2016" />
+			</pass>
+		</pipeline>
+		<!-- the limb up close -->
+		<pipeline name="limb">
+			<pass class="default" name="ground">
+				<scenes><scene name="Earth" /></scenes>
+				<camera name="Limb" />
+				<lights><light name="Sun" /></lights>
+				<renderTarget name="groundRT" fromLibrary="Nau2016" />
+				<materialMaps>
+					<map fromMaterial="earth" toLibrary="Nau2016" toMaterial="PlainLit" />
+				</materialMaps>
+			</pass>
+			<pass class="default" name="sky">
+				<scenes><scene name="Earth" /><scene name="Atmosphere" /></scenes>
+				<camera name="Limb" />
 				<lights><light name="Sun" /></lights>
 				<renderTarget name="skyRT" fromLibrary="Nau2016" />
 				<materialMaps>

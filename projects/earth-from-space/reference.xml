@@ -6,6 +6,8 @@
 			<constant name="INNER" value="10.0" />
 			<constant name="OUTER" value="10.25" />
 			<constant name="SCALE_DEPTH" value="0.25" />
+			<constant name="KR" value="0.0025" />
+			<constant name="KM" value="0.0010" />
 			<constant name="SAMPLES" value="128" />  <!-- view-ray samples -->
 			<constant name="SUN_SAMPLES" value="64" />  <!-- samples of each ray towards the sun -->
 		</constants>
@@ -13,8 +15,8 @@
 			<attribute type="RENDERER" name="fInnerRadius" data="FLOAT" value="INNER" />
 			<attribute type="RENDERER" name="fOuterRadius" data="FLOAT" value="OUTER" />
 			<attribute type="RENDERER" name="fScaleDepth" data="FLOAT" value="SCALE_DEPTH" />
-			<attribute type="RENDERER" name="fKr" data="FLOAT" value="0.0025" />
-			<attribute type="RENDERER" name="fKm" data="FLOAT" value="0.0010" />
+			<attribute type="RENDERER" name="fKr" data="FLOAT" value="KR" />
+			<attribute type="RENDERER" name="fKm" data="FLOAT" value="KM" />
 			<attribute type="RENDERER" name="fESun" data="FLOAT" value="20.0" />
 			<attribute type="RENDERER" name="g" data="FLOAT" value="-0.990" />
 			<attribute type="RENDERER" name="v3Wavelength" data="VEC3" x="0.650" y="0.570" z="0.475" />
@@ -50,6 +52,16 @@
 				<POSITION x="0" y="1.5" z="13.2" />
 				<LOOK_AT_POINT x="9" y="1" z="0" />
 			</camera>
+			<!-- just outside the atmosphere, looking along the lit limb: the sky fills the frame (the view the speed/accuracy bench measures) -->
+			<camera name="Limb">
+				<viewport name="Main" />
+				<TYPE value="PERSPECTIVE" />
+				<FOV value="20" />
+				<NEAR value="0.1" />
+				<FAR value="200" />
+				<POSITION x="0" y="0" z="10.5" />
+				<VIEW x="0" y="0.965" z="-0.2622" />
+			</camera>
 		</cameras>
 		<lights>
 			<!-- the way sunlight travels: from the right, in front of the planet -->
@@ -77,6 +89,18 @@
 		<pipeline name="close">
 			<pass class="quad" name="sky">
 				<camera name="Close" />
+				<lights><light name="Sun" /></lights>
+				<renderTarget name="skyRT" fromLibrary="Reference" />
+				<material name="reference" fromLibrary="Reference" />
+			</pass>
+			<pass class="quad" name="tonemap">
+				<viewport name="Main" />
+				<material name="tonemap" fromLibrary="Reference" />
+			</pass>
+		</pipeline>
+		<pipeline name="limb">
+			<pass class="quad" name="sky">
+				<camera name="Limb" />
 				<lights><light name="Sun" /></lights>
 				<renderTarget name="skyRT" fromLibrary="Reference" />
 				<material name="reference" fromLibrary="Reference" />

@@ -6,6 +6,8 @@
 			<constant name="INNER" value="10.0" />  <!-- the planet's radius -->
 			<constant name="OUTER" value="10.25" />  <!-- the top of the atmosphere -->
 			<constant name="SCALE_DEPTH" value="0.25" />
+			<constant name="KR" value="0.0025" />
+			<constant name="KM" value="0.0010" />
 			<constant name="SAMPLES" value="2" />  <!-- samples per ray; -D SAMPLES=10 for more -->
 			<constant name="EARTH_SLICES" value="256" />  <!-- fine enough that the camera stays above the facets -->
 			<constant name="EARTH_STACKS" value="128" />
@@ -16,8 +18,8 @@
 			<attribute type="RENDERER" name="fInnerRadius" data="FLOAT" value="INNER" />
 			<attribute type="RENDERER" name="fOuterRadius" data="FLOAT" value="OUTER" />
 			<attribute type="RENDERER" name="fScaleDepth" data="FLOAT" value="SCALE_DEPTH" />
-			<attribute type="RENDERER" name="fKr" data="FLOAT" value="0.0025" />
-			<attribute type="RENDERER" name="fKm" data="FLOAT" value="0.0010" />
+			<attribute type="RENDERER" name="fKr" data="FLOAT" value="KR" />
+			<attribute type="RENDERER" name="fKm" data="FLOAT" value="KM" />
 			<attribute type="RENDERER" name="fESun" data="FLOAT" value="20.0" />
 			<attribute type="RENDERER" name="g" data="FLOAT" value="-0.990" />
 			<attribute type="RENDERER" name="v3Wavelength" data="VEC3" x="0.650" y="0.570" z="0.475" />
