@@ -354,8 +354,12 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
 
     out = {}
     keys = list(groups(results))
-    fig, axes = plt.subplots(1, len(keys), figsize=(6.5 * len(keys), 5.2), squeeze=False)
-    for ax, key in zip(axes[0], keys):
+    cols = min(2, len(keys))
+    rows_n = (len(keys) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(7.0 * cols, 5.0 * rows_n), squeeze=False)
+    for ax in axes.flat[len(keys):]:
+        ax.set_visible(False)
+    for ax, key in zip(axes.flat, keys):
         rows = groups(results)[key]
         for method, colour in METHOD_COLOURS.items():
             pts = [r for r in rows if r["method"] == method]
@@ -382,8 +386,10 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
     fig.savefig(out["chart_time"], dpi=90)
     plt.close(fig)
 
-    fig, axes = plt.subplots(1, len(keys), figsize=(6.5 * len(keys), 4.6), squeeze=False)
-    for ax, key in zip(axes[0], keys):
+    fig, axes = plt.subplots(rows_n, cols, figsize=(7.0 * cols, 4.4 * rows_n), squeeze=False)
+    for ax in axes.flat[len(keys):]:
+        ax.set_visible(False)
+    for ax, key in zip(axes.flat, keys):
         rows = groups(results)[key]
         for method, colour in METHOD_COLOURS.items():
             for tess in sorted({r["tessellation"] for r in rows if r["method"] == method}):
