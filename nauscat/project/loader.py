@@ -101,6 +101,7 @@ class _Loader:
         self.deferred: list[Callable[[], None]] = []
         self.standalone = False
         self.defines: dict[str, float] = {}
+        self.user_locations: dict[tuple[str, str], Location] = {}
 
     # ------------------------------------------------------------------ generic helpers
     def err(self, msg: str, loc: Location | None, demotable: bool = False) -> None:
@@ -313,6 +314,7 @@ class _Loader:
             cameras=cameras, lights=self.lights, libraries=self.libraries, pipelines=pipelines,
             active_pipeline=active, files=self.files)
         self.validate(project)
+        self.check_oneil_fit(project)
         self.diag.raise_if_errors()
         project.diagnostics = list(self.diag.items)
         return project
@@ -457,6 +459,7 @@ class _Loader:
             self.diag.warning(f"user attribute {obj_type}.{name} is redefined", c.loc)
         attrset.add(name, dtype, default, user=True)
         self.user_values.setdefault(obj_type, {})[name] = default
+        self.user_locations[(obj_type, name)] = c.loc
 
     def _apply_user_defaults(self, obj: m.Attributed, type_name: str) -> None:
         for name, value in self.user_values.get(type_name, {}).items():
@@ -1147,6 +1150,39 @@ class _Loader:
             p.render_target = other.render_target
 
     # ------------------------------------------------------------------ final validation
+    def check_oneil_fit(self, project: m.Project) -> None:
+        """O'Neil's scale() is a curve fit for one atmosphere: warn where a project leaves it."""
+        values = project.user_values.get("RENDERER", {})
+        if not all(k in values for k in ("fInnerRadius", "fOuterRadius", "fScaleDepth")):
+            return
+        inner, outer, depth = values["fInnerRadius"], values["fOuterRadius"], values["fScaleDepth"]
+        thickness = (outer - inner) / inner if inner > 0 else float("nan")
+        if abs(thickness - 0.025) < 1e-3 and abs(depth - 0.25) < 1e-3:
+            return
+        users = []
+        for lib in project.libraries.values():
+            for shader in lib.shaders.values():
+                for paths in shader.stages.values():
+                    for path in paths:
+                        try:
+                            with open(path, encoding="utf-8", errors="replace") as fh:
+                                text = fh.read()
+                        except OSError:
+                            continue
+                        # a shader on O'Neil's fit includes the shared math and not the fixed variant's
+                        if "oneil.glsl" in text and "oneil_fixed.glsl" not in text and "reference" not in path:
+                            users.append(shader.name)
+        if not users:
+            return
+        where = self.user_locations.get(("RENDERER", "fOuterRadius" if abs(thickness - 0.025) >= 1e-3
+                                         else "fScaleDepth"))
+        self.diag.warning(
+            f"O'Neil's scale() was fitted for an atmosphere 2.5 % as thick as the planet's radius with a scale "
+            f"depth of 0.25; this project has {100 * thickness:.3g} % and {depth:g}, so the optical depths of "
+            f"{', '.join(sorted(set(users))[:3])}{' ...' if len(set(users)) > 3 else ''} will be wrong. Use the "
+            "fixed variant (projects/*/fixed.xml: scale() only where it holds, integrated elsewhere) or the GPU "
+            "reference instead", where)
+
     def validate(self, project: m.Project) -> None:
         self._passes_by_name = {p.full_name: p for pl in project.pipelines for p in pl.passes}
         for fn in self.deferred:

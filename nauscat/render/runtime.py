@@ -528,7 +528,7 @@ class Runtime:
                 if cname == qname:
                     raw = tex.read()
                     arr = np.frombuffer(raw, dtype=NUMPY_DTYPES[dtype]).reshape(tgt.size[1], tgt.size[0], comps)
-                    return arr[::-1].copy()
+                    return self._checked(cname, arr[::-1].copy())
             if tgt.depth and tgt.depth[0] == qname:
                 raw = tgt.depth[1].read()
                 arr = np.frombuffer(raw, dtype=np.float32).reshape(tgt.size[1], tgt.size[0], 1)
@@ -540,6 +540,14 @@ class Runtime:
             raise NauscatError(f"'{name}' is not computed in this run ({why}); create the Runtime with "
                                f"keep=('{qname}',) to compute it")
         raise NauscatError(f"no render target attachment named '{name}'; available: {', '.join(self.targets())}")
+
+    def _checked(self, name: str, arr: np.ndarray) -> np.ndarray:
+        """Float targets are checked for NaN/Inf as they are read: a render that has them says so."""
+        if arr.dtype.kind == "f":
+            nan, inf = int(np.isnan(arr).sum()), int(np.isinf(arr).sum())
+            if nan or inf:
+                self._warn(f"render target '{name}' has {nan} NaN and {inf} Inf values (frame {self.frame})", None)
+        return arr
 
     # ------------------------------------------------------------------ window and lifetime
     def run_window(self, max_frames: int | None = None) -> None:

@@ -21,7 +21,8 @@ import numpy as np
 from ..errors import NauscatError
 
 REPO_PROJECTS = Path(__file__).resolve().parents[2] / "projects"
-METHODS = {"per-vertex": "unity.xml", "per-pixel": "unity-perpixel.xml", "gpu-reference": "reference.xml"}
+METHODS = {"per-vertex": "unity.xml", "per-pixel": "unity-perpixel.xml", "fixed": "fixed.xml",
+           "gpu-reference": "reference.xml"}
 SCENES = {"earth-from-space": "limb", "sunrise": "rising"}  # views where the sky fills much of the frame
 FULL = {"samples": (1, 2, 3, 5, 10, 20), "tessellation": (32, 96, 256), "sizes": ((128, 128), (256, 256)),
         "frames": 20, "warmup": 3}
@@ -42,7 +43,7 @@ class Config:
 
     @property
     def label(self) -> str:
-        short = {"per-vertex": "pv", "per-pixel": "pp", "gpu-reference": "ref"}[self.method]
+        short = {"per-vertex": "pv", "per-pixel": "pp", "fixed": "fix", "gpu-reference": "ref"}[self.method]
         tess = f" t{self.tessellation}" if self.method == "per-vertex" else ""
         return f"{short} s{self.samples}{tess}{'' if self.mie else ' noMie'}"
 
@@ -343,7 +344,7 @@ def front_table(results: list[dict]) -> str:
     return "\n".join(lines)
 
 
-METHOD_COLOURS = {"per-vertex": "#d62728", "per-pixel": "#1f77b4", "gpu-reference": "#2ca02c"}
+METHOD_COLOURS = {"per-vertex": "#d62728", "per-pixel": "#1f77b4", "fixed": "#9467bd", "gpu-reference": "#2ca02c"}
 
 
 def charts(results: list[dict], folder: str) -> dict[str, str]:
