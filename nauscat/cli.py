@@ -120,6 +120,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--dask", metavar="SCHEDULER_ADDRESS", help="run the configurations on a Dask cluster")
     b.add_argument("--frames", type=_positive, help="timed frames per configuration")
 
+    st = sub.add_parser("stability", help="sweep where the methods fail: maps of error and NaN/Inf")
+    st.add_argument("--quick", action="store_true", help="fewer points, 24x24")
+    st.add_argument("-o", "--output", required=True, help="folder for stability.json and the maps")
+    st.add_argument("--workers", type=_positive)
+
     sub.add_parser("info", help="print the OpenGL renderer, version and EGL devices")
     return parser
 
@@ -280,6 +285,26 @@ def cmd_bench(args) -> int:
     return EXIT_OK
 
 
+def cmd_stability(args) -> int:
+    from .studies import stability
+
+    t0 = time.perf_counter()
+    results = stability.run(quick=args.quick, workers=args.workers)
+    out = stability.write(results, args.output)
+    print(f"{'port':<16}{'points':>7}{'NaN/Inf':>9}{'worst rel. RMSE':>17}{'in the fit':>12}{'switch jump':>13}")
+    for port, s in out["summary"].items():
+        print(f"{port:<16}{s['points']:>7}{s['nan_inf_points']:>9}{s['worst_rel_rmse']:>17.3g}"
+              f"{s['in_fit_worst']:>12.3g}{s['switch_jump_8bit']:>13}")
+    print("ground shaders, blue transmittance as written / consistent:")
+    for row in out["ground"]:
+        flag = "  > 1!" if row["exceeds_one"] else ""
+        print(f"  radius {row['radius']:<8g} {row['shader']:<22} {row['T_written_blue']:.3f} / "
+              f"{row['T_consistent_blue']:.3f}{flag}")
+    print(f"{len(results)} points in {time.perf_counter() - t0:.0f} s; wrote {out['json']} and "
+          f"{len(out['maps'])} maps")
+    return EXIT_OK
+
+
 def cmd_info(args) -> int:
     from .render.context import create_standalone, egl_devices
 
@@ -385,5 +410,5 @@ def cmd_reference(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"bench": cmd_bench, "reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
+COMMANDS = {"stability": cmd_stability, "bench": cmd_bench, "reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
             "capture": cmd_capture, "diff": cmd_diff}

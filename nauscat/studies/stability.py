@@ -1,0 +1,309 @@
+"""Stability where methods fail: sweep the atmosphere, the camera, the sun, the planet's size and
+the sample count for each port; count NaN/Inf, measure the error against the reference and the
+jump across the space/atmosphere switch; draw the maps.
+
+A point is the earth-from-space project of a port with its constants overridden (INNER, OUTER,
+SCALE_DEPTH, SAMPLES) and its `limb` camera and sun moved: the camera at `altitude` atmosphere
+thicknesses above the ground, looking at its horizon; the sun `sun` degrees from its zenith."""
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .bench import REPO_PROJECTS, _erode, _worker_init, error_metrics, linear_sky
+
+PORTS = {"unity": "unity.xml", "unity-perpixel": "unity-perpixel.xml", "fixed": "fixed.xml"}
+DEFAULT = {"thickness": 0.025, "scale_depth": 0.25, "altitude": 0.5, "sun": 60.0, "radius": 10.0, "samples": 5}
+ALTITUDES = {"below": -0.1, "ground": 0.0, "inside": 0.5, "outer": 1.0, "outside": 1.02, "far": 20.0}
+MAPS_FULL = {
+    "thickness x scale depth": ("thickness", [0.01, 0.025, 0.05, 0.1], "scale_depth", [0.1, 0.25, 0.5]),
+    "camera altitude x sun angle": ("altitude", list(ALTITUDES.values()), "sun", [0.0, 45.0, 90.0, 100.0, 135.0, 180.0]),
+    "planet radius x samples": ("radius", [1.0, 10.0, 40.0, 1e4, 6.36e6], "samples", [1, 2, 5, 10, 20]),
+}
+MAPS_QUICK = {
+    "thickness x scale depth": ("thickness", [0.01, 0.025, 0.1], "scale_depth", [0.1, 0.25, 0.5]),
+    "camera altitude x sun angle": ("altitude", [-0.1, 0.5, 1.0, 20.0], "sun", [0.0, 90.0, 180.0]),
+    "planet radius x samples": ("radius", [1.0, 10.0, 1e4, 6.36e6], "samples", [2, 10]),
+}
+SIZE_FULL, SIZE_QUICK = (40, 40), (24, 24)
+
+
+@dataclass(frozen=True)
+class Point:
+    port: str
+    thickness: float
+    scale_depth: float
+    altitude: float  # in atmosphere thicknesses above the ground
+    sun: float  # degrees from the camera's zenith
+    radius: float
+    samples: int
+    size: tuple[int, int]
+
+    @property
+    def outer(self) -> float:
+        return self.radius * (1.0 + self.thickness)
+
+
+def camera_for(p: Point, altitude: float | None = None) -> dict:
+    """The camera at `altitude` thicknesses up, looking at its horizon (or along the surface)."""
+    T = p.outer - p.radius
+    r = p.radius + (p.altitude if altitude is None else altitude) * T
+    dip = math.acos(min(1.0, p.radius / r)) if r > p.radius else 0.0
+    look = -(dip * 0.5 + math.radians(2.0))  # a little below the horizon: sky above, ground below
+    view = (0.0, math.cos(look), math.sin(look))
+    near = max(1e-6 * p.radius, 1e-4 * T)
+    return {"POSITION": (0.0, 0.0, r, 1.0), "VIEW": (*view, 0.0), "UP": (0.0, 0.0, 1.0, 0.0), "FOV": 40.0,
+            "NEAR": near, "FAR": 4.0 * r + 10.0 * T, "TYPE": "PERSPECTIVE"}
+
+
+def sun_for(p: Point) -> tuple:
+    a = math.radians(p.sun)
+    to_sun = (0.0, math.sin(a), math.cos(a))  # in the camera's vertical plane, towards where it looks
+    return (-to_sun[0], -to_sun[1], -to_sun[2], 0.0)
+
+
+def defines_for(p: Point) -> dict:
+    return {"INNER": p.radius, "OUTER": p.outer, "SCALE_DEPTH": p.scale_depth, "SAMPLES": p.samples}
+
+
+def _render(p: Point, camera: dict, force: str | None = None):
+    """Render a point; `force` = "inside" or "outside" picks that side's shaders whatever the camera."""
+    from ..project.loader import load
+    from ..render.runtime import Runtime
+
+    project = load(str(REPO_PROJECTS / "earth-from-space" / PORTS[p.port]), defines=defines_for(p))
+    if force:
+        for pass_ in project.get_pipeline("limb").passes:
+            pass_.material_maps = [type(mp)(mp.from_material, mp.to_material, mp.loc, None)
+                                   for mp in pass_.material_maps if mp.condition is None or mp.condition.side == force]
+    rt = Runtime(project, size=p.size, pipeline="limb")
+    try:
+        rt.cameras["Limb"].values.update(camera)
+        rt.lights["Sun"].values.update(DIRECTION=sun_for(p), NORMALIZED_DIRECTION=sun_for(p))
+        rt.render()
+        out = {"sky": rt.read("sky"), "ground": rt.read("ground"), "output": rt.read()}
+        exposure = float(project.user_values["RENDERER"]["fExposure"])
+    finally:
+        rt.release()
+    return out, exposure
+
+
+def reference_and_mask(p: Point, camera: dict):
+    from ..physics import Atmosphere
+    from ..physics.reference import camera_rays, single_scattering
+
+    atm = Atmosphere.oneil(inner=p.radius, outer=p.outer, scale_depth=p.scale_depth,
+                           esun=15.0)  # the earth-from-space ports' ESun
+    w, h = p.size
+    rays = camera_rays(camera["POSITION"][:3], camera["VIEW"][:3], camera["UP"][:3], camera["FOV"], w, h)
+    origin = np.asarray(camera["POSITION"][:3], float)
+    to_sun = -np.asarray(sun_for(p)[:3])
+    ref = single_scattering(atm, origin, rays, to_sun, samples=64, sun_samples=32).reshape(h, w, 3)
+    b = rays @ origin
+    c_in = origin @ origin - p.radius ** 2
+    c_out = origin @ origin - p.outer ** 2
+    misses = ~((b * b - c_in >= 0) & ((-b + np.sqrt(np.maximum(b * b - c_in, 0))) > 0))
+    if c_in < 0:  # below the surface: every ray starts inside the planet
+        misses = np.zeros_like(misses)
+    air = (b * b - c_out > 0) & ((-b + np.sqrt(np.maximum(b * b - c_out, 0))) > 0)
+    return ref, _erode((misses & air).reshape(h, w), 1)
+
+
+def run_point(p: Point) -> dict:
+    """Render one point; count non-finite values; error of the sky against the reference; for a
+    camera on the outer radius, the jump between just inside and just outside."""
+    camera = camera_for(p)
+    out, exposure = _render(p, camera)
+    nonfinite = {k: int((~np.isfinite(v)).sum()) for k, v in out.items() if v.dtype.kind == "f"}
+    result = {**asdict(p), "nan_inf": sum(nonfinite.values()), "nan_inf_by_target": nonfinite}
+    ref, mask = reference_and_mask(p, camera)
+    sky = out["sky"]
+    if mask.sum() >= 4 and np.isfinite(sky[mask]).all() and np.isfinite(ref[mask]).all() and ref[mask].max() > 0:
+        representable = mask & (sky[..., :3].max(axis=2) < 0.995)  # the ports tone-map in their shaders
+        errors = error_metrics(linear_sky("per-pixel", sky, exposure), ref, mask, exposure, representable)
+        result.update(rel_rmse=errors["rel_rmse"], max_8bit_step=errors["max_8bit_step"])
+    else:
+        result.update(rel_rmse=None, max_8bit_step=None)
+    result["sky_pixels"] = int(mask.sum())
+    if p.altitude == 1.0:
+        # the switch, with the camera on the outer radius: the FromAtmosphere shaders against the
+        # FromSpace ones from the very same point (moving the camera would measure the sphere's facets)
+        inside, _ = _render(p, camera, force="inside")
+        outside, _ = _render(p, camera, force="outside")
+        jump = np.abs(inside["output"][..., :3].astype(int) - outside["output"][..., :3].astype(int))
+        result["switch_jump_8bit"] = int(jump.max())
+        result["switch_jump_mean"] = float(jump.mean())
+    return result
+
+
+def points(quick: bool = False, ports=tuple(PORTS)) -> list[tuple[str, Point]]:
+    maps = MAPS_QUICK if quick else MAPS_FULL
+    size = SIZE_QUICK if quick else SIZE_FULL
+    out = []
+    for port in ports:
+        for name, (kx, xs, ky, ys) in maps.items():
+            for x in xs:
+                for y in ys:
+                    params = dict(DEFAULT, **{kx: x, ky: y})
+                    out.append((name, Point(port, params["thickness"], params["scale_depth"], params["altitude"],
+                                            params["sun"], params["radius"], int(params["samples"]), size)))
+    return out
+
+
+def run(quick: bool = False, workers: int | None = None, progress: bool = True, ports=tuple(PORTS)) -> list[dict]:
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    from .bench import Progress
+
+    todo = points(quick, ports)
+    workers = workers or max(1, min(len(todo), os.cpu_count() or 1))
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    bar = Progress(len(todo), "stability") if progress else None
+    results: list[dict | None] = [None] * len(todo)
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                initializer=_worker_init, initargs=(threads,)) as pool:
+        futures = {pool.submit(run_point, p): i for i, (_, p) in enumerate(todo)}
+        for fut in cf.as_completed(futures):
+            i = futures[fut]
+            results[i] = {**fut.result(), "map": todo[i][0]}
+            if bar:
+                bar.step(f"{todo[i][1].port} {todo[i][0]}")
+    return results
+
+
+# ------------------------------------------------------------------------------ ground shader math
+
+def ground_transmittance(radius: float, camera_height: float, scale_depth: float = 0.25,
+                         thickness: float = 0.025, consistent: bool = False, from_space: bool = True,
+                         cos_camera: float = 1.0, cos_light: float = 1.0, samples: int = 2) -> np.ndarray:
+    """O'Neil's ground-shader transmittance c1 (blue channel first... all three), in numpy, as written
+    (the camera/entry density in unscaled units) or consistent (scaled): the §3.2e failure."""
+    from ..physics.oneil import scale
+
+    inner, outer = radius, radius * (1.0 + thickness)
+    T = outer - inner
+    inv_wl4 = 1.0 / np.array([0.650, 0.570, 0.475]) ** 4
+    ext = 4 * math.pi * (0.0025 * inv_wl4 + 0.0010)
+    s_over_sd = (1.0 / T) / scale_depth
+    start_h = outer if from_space else camera_height
+    depth0 = math.exp((inner - start_h) * s_over_sd) if consistent else math.exp((inner - start_h) / scale_depth)
+    # a vertical ray from the start height down to the ground, camera and light angles at the ground
+    fc, fl = scale(cos_camera, scale_depth), scale(cos_light, scale_depth)
+    far = start_h - inner
+    step = far / samples
+    att = np.ones(3)
+    for i in range(samples):
+        h = start_h - (i + 0.5) * step
+        depth = math.exp(s_over_sd * (inner - h))
+        scatter = depth * (fl + fc) - depth0 * fc
+        att = np.exp(-scatter * ext)
+    return att
+
+
+def ground_failures() -> list[dict]:
+    """The ground shaders' camera-depth term: as written against consistent, for radii 1, 10, 40, 10000."""
+    rows = []
+    for radius in (1.0, 10.0, 40.0, 1e4):
+        T = 0.025 * radius
+        for from_space, h in ((True, 0.0), (False, radius + 0.04 * T)):
+            written = ground_transmittance(radius, h, from_space=from_space)
+            fixed = ground_transmittance(radius, h, from_space=from_space, consistent=True)
+            rows.append({"radius": radius, "shader": "GroundFromSpace" if from_space else "GroundFromAtmosphere",
+                         "T_written_blue": float(written[2]), "T_consistent_blue": float(fixed[2]),
+                         "exceeds_one": bool((written > 1.0 + 1e-9).any())})
+    return rows
+
+
+# ------------------------------------------------------------------------------------ the maps
+
+NONFINITE_COLOUR = "#ff00ff"
+
+
+def draw_maps(results: list[dict], folder: str) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    maps = {}
+    for r in results:
+        maps.setdefault(r["map"], []).append(r)
+    paths = []
+    spec = {**MAPS_FULL, **{k: v for k, v in MAPS_QUICK.items() if k not in MAPS_FULL}}
+    for name, rows in maps.items():
+        kx, _, ky, _ = spec[name]
+        ports = list(dict.fromkeys(r["port"] for r in rows))
+        xs = sorted({r[kx] for r in rows})
+        ys = sorted({r[ky] for r in rows})
+        fig, axes = plt.subplots(1, len(ports), figsize=(4.6 * len(ports), 4.0), squeeze=False)
+        norm = LogNorm(vmin=1e-3, vmax=10.0)
+        for ax, port in zip(axes[0], ports):
+            grid = np.full((len(ys), len(xs)), np.nan)
+            bad = np.zeros((len(ys), len(xs)), bool)
+            for r in rows:
+                if r["port"] != port:
+                    continue
+                i, j = ys.index(r[ky]), xs.index(r[kx])
+                if r["nan_inf"]:
+                    bad[i, j] = True
+                elif r["rel_rmse"] is not None:
+                    grid[i, j] = max(r["rel_rmse"], 1e-3)
+            im = ax.imshow(grid, origin="lower", cmap="viridis", norm=norm, aspect="auto")
+            for i in range(len(ys)):
+                for j in range(len(xs)):
+                    if bad[i, j]:
+                        ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, color=NONFINITE_COLOUR))
+                        ax.text(j, i, "NaN/Inf", ha="center", va="center", fontsize=7, color="white")
+                    elif not math.isnan(grid[i, j]):
+                        ax.text(j, i, f"{grid[i, j]:.2g}", ha="center", va="center", fontsize=7,
+                                color="white" if grid[i, j] < 0.3 else "black")
+                    else:
+                        ax.text(j, i, "–", ha="center", va="center", fontsize=8, color="#999")
+            ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], fontsize=7, rotation=30)
+            ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys], fontsize=7)
+            ax.set_xlabel(kx.replace("_", " "))
+            ax.set_ylabel(ky.replace("_", " "))
+            ax.set_title(port, fontsize=10)
+        fig.colorbar(im, ax=axes[0].tolist(), label="relative RMSE of the sky (magenta: NaN/Inf)", shrink=0.85)
+        fig.suptitle(f"stability: {name}", fontsize=11)
+        path = os.path.join(folder, "map-" + name.replace(" ", "-") + ".png")
+        fig.savefig(path, dpi=85)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def summary(results: list[dict]) -> dict:
+    by_port: dict[str, dict] = {}
+    for r in results:
+        s = by_port.setdefault(r["port"], {"points": 0, "nan_inf_points": 0, "worst_rel_rmse": 0.0,
+                                           "worst_at": None, "switch_jump_8bit": 0, "in_fit_worst": 0.0})
+        s["points"] += 1
+        if r["nan_inf"]:
+            s["nan_inf_points"] += 1
+        if r["rel_rmse"] is not None and r["rel_rmse"] > s["worst_rel_rmse"]:
+            s["worst_rel_rmse"] = r["rel_rmse"]
+            s["worst_at"] = {k: r[k] for k in ("thickness", "scale_depth", "altitude", "sun", "radius", "samples")}
+        in_fit = (r["thickness"] == 0.025 and r["scale_depth"] == 0.25 and r["radius"] == 10.0
+                  and 0.0 <= r["altitude"] < 1.0 and r["sun"] <= 90 and r["samples"] >= 5)
+        if in_fit and r["rel_rmse"] is not None:
+            s["in_fit_worst"] = max(s["in_fit_worst"], r["rel_rmse"])
+        s["switch_jump_8bit"] = max(s["switch_jump_8bit"], r.get("switch_jump_8bit", 0) or 0)
+    return by_port
+
+
+def write(results: list[dict], folder: str) -> dict:
+    from ..files import write_text
+
+    os.makedirs(folder, exist_ok=True)
+    maps = draw_maps(results, folder)
+    data = {"summary": summary(results), "ground_shaders": ground_failures(), "results": results}
+    write_text(os.path.join(folder, "stability.json"), json.dumps(data, indent=2))
+    return {"json": os.path.join(folder, "stability.json"), "maps": maps, "summary": data["summary"],
+            "ground": data["ground_shaders"]}
