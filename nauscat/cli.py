@@ -138,7 +138,10 @@ def _print_diagnostics(diags: list[Diagnostic], quiet_warnings: bool = False) ->
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed why; give the code back to callers of main()
+        return int(exc.code or 0)
     if args.version:
         from . import __version__
 

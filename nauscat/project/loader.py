@@ -46,6 +46,23 @@ def load_library(path: str, *, lenient: bool = False, strict: bool = False) -> m
     return lib
 
 
+ROOT_MARKER = ".nauscat-root"
+
+
+def project_root(project_dir: str) -> str:
+    """The project's folder: its file's folder, or the nearest parent holding a `.nauscat-root`
+    file (a tree of scenes sharing shaders, like this repository)."""
+    here = os.path.realpath(project_dir)
+    folder = here
+    while True:
+        if os.path.exists(os.path.join(folder, ROOT_MARKER)):
+            return folder
+        parent = os.path.dirname(folder)
+        if parent == folder:
+            return here
+        folder = parent
+
+
 def resolve_path(base_dir: str, rel: str) -> tuple[str, bool]:
     """Join a Nau path (maybe with Windows '\\') to its base; fall back to a case-insensitive match,
     since Nau3D projects were written on Windows. Returns (path, exists)."""
@@ -100,6 +117,7 @@ class _Loader:
         self.project_dir = "."
         self.deferred: list[Callable[[], None]] = []
         self.standalone = False
+        self.root: str | None = None  # the project's folder, for the outside-the-folder check
         self.defines: dict[str, float] = {}
         self.user_locations: dict[tuple[str, str], Location] = {}
 
@@ -256,7 +274,21 @@ class _Loader:
         if not exists:
             self.err(f"{what} not found: '{rel}' (looked for {path})", node.attr_loc(attr), demotable=True)
             return None
+        self.check_inside(path, rel, node, attr, what)
         return path
+
+    def check_inside(self, path: str, rel: str, node: Node, attr: str, what: str) -> None:
+        """A file outside the project's folder is reported: a warning, an error with --strict."""
+        if self.root is None:
+            return
+        real = os.path.realpath(path)
+        if os.path.commonpath([self.root, real]) != self.root:
+            message = (f"{what} '{rel}' leads outside the project's folder {self.root} (to {real}); put a "
+                       f"'{ROOT_MARKER}' file in a common parent folder to allow it")
+            if self.strict:
+                self.err(message, node.attr_loc(attr))
+            else:
+                self.diag.warning(message, node.attr_loc(attr))
 
     def read_root(self, path: str) -> Node | None:
         try:
@@ -269,13 +301,16 @@ class _Loader:
 
     # ------------------------------------------------------------------ project
     def _load_builtin(self) -> None:
+        root, self.root = self.root, None  # nauscat's own library lives with nauscat, not the project
         lib = self.load_mlib(BUILTIN_MLIB, None, builtin=True)
+        self.root = root
         if lib is not None:
             lib.name = m.DEFAULT_LIB
 
     def load_project(self, path: str) -> m.Project:
         path = os.path.abspath(path)
         self.project_dir = os.path.dirname(path)
+        self.root = project_root(self.project_dir)
         root = self.read_root(path)
         if root is None:
             self.diag.raise_if_errors()

@@ -66,7 +66,7 @@ class Runtime:
     (so they can be read); `backend` is "egl" (headless) or "window" (glfw)."""
 
     def __init__(self, project: m.Project, size: tuple[int, int] | None = None, backend: str = "egl",
-                 pipeline: str | None = None, keep: tuple[str, ...] = (), ctx=None):
+                 pipeline: str | None = None, keep: tuple[str, ...] = (), ctx=None, max_memory: int | None = None):
         self.project = project
         self.size = tuple(size) if size else (project.width, project.height)
         if self.size[0] <= 0 or self.size[1] <= 0 or max(self.size) > 16384:
@@ -87,6 +87,12 @@ class Runtime:
             raise GLError(f"unknown backend '{backend}'; valid: egl, window")
         self.diagnostics: list[Diagnostic] = []
         self.plan: Plan = make_plan(project, pipeline, keep)
+        try:
+            self._check_budget(max_memory)
+        except Exception:
+            if self.owns_context and self.window is None:
+                self.ctx.release()
+            raise
         self.resources = Resources(self.ctx, project, self.diagnostics, self.size)
         self.frame = 0
         self.start_time = time.perf_counter()
@@ -115,6 +121,45 @@ class Runtime:
         except Exception:
             self.release()
             raise
+
+    def _check_budget(self, max_memory: int | None) -> None:
+        """Refuse, before anything is allocated, an output or render target larger than this GL
+        allows or than the memory limit (NAUSCAT_MAX_MEMORY bytes, default 2 GiB, for all targets)."""
+        import os as _os
+
+        from .formats import colour_format
+
+        info = self.ctx.info
+        limit_side = min(int(info.get("GL_MAX_TEXTURE_SIZE", 16384)), int(info.get("GL_MAX_RENDERBUFFER_SIZE", 16384)))
+        viewport = info.get("GL_MAX_VIEWPORT_DIMS", (limit_side, limit_side))
+        limit = max_memory if max_memory is not None else int(float(_os.environ.get("NAUSCAT_MAX_MEMORY",
+                                                                                     2 * 1024 ** 3)))
+        w, h = self.size
+        if w > min(limit_side, viewport[0]) or h > min(limit_side, viewport[1]):
+            raise LoadError(f"output size {w}x{h} is beyond what this OpenGL allows: {min(limit_side, viewport[0])}x"
+                            f"{min(limit_side, viewport[1])} at most ({info.get('GL_RENDERER')})")
+        total = w * h * 8  # the output: RGBA8 colour + 32-bit depth
+        seen = set()
+        for pp in self.plan.live:
+            rt_name = pp.pass_.render_target
+            rt = self.project.render_target(rt_name) if rt_name else None
+            if rt is None or rt_name in seen:
+                continue
+            seen.add(rt_name)
+            tw, th = (w, h) if rt.follows_output else rt.size
+            if tw > limit_side or th > limit_side:
+                raise LoadError(f"render target '{rt_name}' is {tw}x{th}, beyond this OpenGL's {limit_side} per side",
+                                rt.loc)
+            per_pixel = 0
+            for att in rt.colors:
+                comps, dtype = colour_format(att.internal_format)
+                per_pixel += comps * {"f1": 1, "u1": 1, "i1": 1, "f2": 2, "nu2": 2, "u2": 2, "i2": 2}.get(dtype, 4)
+            per_pixel += 4 if rt.depth else 0
+            total += tw * th * per_pixel
+        if total > limit:
+            raise LoadError(f"the output and render targets would need {total / 1024 ** 2:.0f} MiB, over the "
+                            f"{limit / 1024 ** 2:.0f} MiB limit (set NAUSCAT_MAX_MEMORY, in bytes, to allow more); "
+                            "nothing was allocated")
 
     # ------------------------------------------------------------------ output
     def _make_output(self):
