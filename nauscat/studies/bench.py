@@ -347,6 +347,16 @@ def front_table(results: list[dict]) -> str:
 METHOD_COLOURS = {"per-vertex": "#d62728", "per-pixel": "#1f77b4", "fixed": "#9467bd", "gpu-reference": "#2ca02c"}
 
 
+def _log_axes(ax, key: tuple, xlabel: str, ylabel: str) -> None:
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+
+
 def charts(results: list[dict], folder: str) -> dict[str, str]:
     import matplotlib
 
@@ -375,13 +385,8 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
                 color="k", lw=1.2, label="Pareto front", zorder=2)
         ax.axhline(0.01, color="#888", ls=":", lw=1)
         ax.annotate("1 %", xy=(0.01, 0.0105), xycoords=("axes fraction", "data"), fontsize=7, color="#666")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("time per frame, ms (median; llvmpipe)")
-        ax.set_ylabel("relative RMSE against the double-precision reference")
-        ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        _log_axes(ax, key, "time per frame, ms (median; llvmpipe)",
+                  "relative RMSE against the double-precision reference")
     fig.tight_layout()
     out["chart_time"] = os.path.join(folder, "error_vs_time.png")
     fig.savefig(out["chart_time"], dpi=90)
@@ -402,13 +407,7 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
                 ls = {32: ":", 96: "-", 256: "--"}.get(tess, "-") if method == "per-vertex" else "-"
                 ax.plot([r["samples"] for r in pts], [max(r["rel_rmse"], 1e-5) for r in pts], marker="o",
                         color=colour, ls=ls, label=label, ms=4)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("samples per ray")
-        ax.set_ylabel("relative RMSE")
-        ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        _log_axes(ax, key, "samples per ray", "relative RMSE")
     fig.tight_layout()
     out["chart_samples"] = os.path.join(folder, "error_vs_samples.png")
     fig.savefig(out["chart_samples"], dpi=90)
