@@ -20,7 +20,15 @@ import numpy as np
 
 from ..errors import NauscatError
 
-REPO_PROJECTS = Path(__file__).resolve().parents[2] / "projects"
+def _projects_folder() -> Path:
+    """The scattering scenes: $NAUSCAT_PROJECTS, the checkout nauscat runs from, or ./projects."""
+    if os.environ.get("NAUSCAT_PROJECTS"):
+        return Path(os.environ["NAUSCAT_PROJECTS"])
+    here = Path(__file__).resolve().parents[2] / "projects"
+    return here if here.is_dir() else Path.cwd() / "projects"
+
+
+REPO_PROJECTS = _projects_folder()
 METHODS = {"per-vertex": "unity.xml", "per-pixel": "unity-perpixel.xml", "fixed": "fixed.xml",
            "gpu-reference": "reference.xml"}
 SCENES = {"earth-from-space": "limb", "sunrise": "rising"}  # views where the sky fills much of the frame
