@@ -31,7 +31,7 @@ pytestmark = pytest.mark.skipif(CORPUS is None, reason="the Nau3D corpus is not 
 
 # Counts observed when these tests were written; raise them as nauscat learns more, never lower them.
 MIN_PROJECTS = 95
-MIN_LOADED = 39
+MIN_LOADED = 42
 MIN_LIBRARIES = 66
 MIN_XML_FILES = 165  # .xml + .mlib + .plib
 
@@ -190,17 +190,16 @@ def test_lighting_corpus_folder_is_complete():
     assert len(LIGHTING) >= 10
 
 
-def test_shadow_testbench_is_refused_naming_depthmap2():
+def test_shadow_testbench_loads_with_its_light_camera():
+    """depthmap2 (Nau3D's plugin shadow pass) runs as nauscat's depthmap: the project loads, and its
+    pass owns the light camera other passes bind (shadow#getShadowMap-LightCam)."""
     path = CORPUS / "shadows" / "testebench-shadows.xml"
-    exc = lenient_results()[path]
-    assert isinstance(exc, LoadError)
-    check_located(exc, path)
-    d = next(d for d in exc.errors if "depthmap2" in d.message)
-    assert "pass 'getShadowMap' of class 'depthmap2' cannot run" in d.message
-    text = path.read_text()
-    i = text.index('class="depthmap2"')
-    assert d.location.path == str(path)
-    assert d.location.line_col == (text.count("\n", 0, i) + 1, i - text.rfind("\n", 0, i))
+    project = lenient_results()[path]
+    assert not isinstance(project, LoadError), project.format()
+    p = project.pipeline.passes[0]
+    assert (p.name, p.pass_class) == ("getShadowMap", "depthmap2")
+    assert p.camera == "shadow#getShadowMap-LightCam" and p.camera in project.cameras
+    assert project.cameras[p.camera]["TYPE"] == "ORTHO"
 
 
 # ---------------------------------------------------------------------------------------- libraries

@@ -537,11 +537,11 @@ def test_lenient_demotes_unknown_tags_and_missing_files(tmp_path):
 
 
 def test_lenient_still_refuses_unsupported_pass_classes(tmp_path):
-    text = project_xml(more_passes='   <pass class="depthmap" name="shadow">\n   </pass>',
+    text = project_xml(more_passes='   <pass class="mesh" name="shadow">\n   </pass>',
                        camera='    <FOVY value="60"/>')
     exc = load_fail(tmp_path, text, lenient=True)
-    d = the_error(exc, "pass 'shadow' of class 'depthmap' cannot run")
-    assert_at(d, tmp_path / "p.xml", pos(text, 'class="depthmap"'))
+    d = the_error(exc, "pass 'shadow' of class 'mesh' cannot run")
+    assert_at(d, tmp_path / "p.xml", pos(text, 'class="mesh"'))
     assert [w.severity for w in exc.diagnostics if "FOVY" in w.message] == ["warning"]
 
 

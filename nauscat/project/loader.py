@@ -12,7 +12,8 @@ from typing import Any, Callable
 
 from ..errors import Diagnostics, LoadError, Location
 from . import model as m
-from .registry import (DATA_TYPES, PASS_CLASSES_KNOWN, PASS_CLASSES_SUPPORTED, RUN_MODES, USER_DATA_TYPES,
+from .registry import (DATA_TYPES, PASS_CLASSES_KNOWN, PASS_CLASSES_SUPPORTED, RUN_MODES, SHADOW_PASS_CLASSES,
+                       USER_DATA_TYPES,
                        VALUEOF_NEEDS_ID, VALUEOF_TYPES_SUPPORTED, AttrDef, AttrSet, new_registry)
 from .values import ValueProblem, parse_bool, parse_float, parse_int
 from .xmlread import Node, read_file
@@ -343,6 +344,7 @@ class _Loader:
             self.err("the project has no <pipelines>: nothing would be drawn", root.loc)
         else:
             pipelines, active = self.load_pipelines(pipelines_node)
+            self.add_light_cameras(pipelines, cameras)
         project = m.Project(
             name=root.get("name", ""), path=path, width=width, height=height, constants=dict(self.constants),
             registry=self.registry, user_values=self.user_values, scenes=scenes, viewports=viewports,
@@ -988,6 +990,22 @@ class _Loader:
                      node.attr_loc("default"))
         return pipelines, active
 
+    def add_light_cameras(self, pipelines: list[m.Pipeline], cameras: dict) -> None:
+        """A shadow-map pass owns a light camera, 'pipeline#pass-LightCam', as in Nau3D; the runtime
+        fits it to the scene each frame (orthographic for a directional light)."""
+        registry = self.registry["CAMERA"]
+        for pl in pipelines:
+            for p in pl.passes:
+                if p.pass_class not in SHADOW_PASS_CLASSES:
+                    continue
+                if not p.lights:
+                    self.err(f"shadow-map pass '{p.full_name}' needs a <lights><light name=../></lights>: its "
+                             "light camera looks from the first light", p.loc)
+                name = f"{p.full_name}-LightCam"
+                values = registry.defaults()
+                values["TYPE"] = "ORTHO"
+                cameras[name] = m.Camera(name, "CAMERA", values, p.loc, [])
+
     def script_refused(self, node: Node) -> None:
         f = node.get("file", "")
         kind = "Lua scripts" if f.lower().endswith(".lua") else "pipeline scripts"
@@ -1104,9 +1122,11 @@ class _Loader:
                     inj = self.load_injection(mp)
                     if inj:
                         p.injection_maps.append(inj)
+        if cls in SHADOW_PASS_CLASSES:
+            p.camera = f"{pipeline}#{p.name}-LightCam"  # the pass draws from its light's camera
         if cls == "default" and not p.camera and default_camera:
             p.camera = default_camera  # the pipeline's defaultCamera stands in, as in Nau3D
-        if cls == "default" and not p.scenes:
+        if cls in ("default",) + SHADOW_PASS_CLASSES and not p.scenes:
             self.err(f"pass '{p.name}' draws no scenes: add <scenes><scene name=../></scenes>", c.loc,
                      demotable=True)
         elif cls == "default" and not p.camera:

@@ -93,12 +93,11 @@ INTERNAL_FORMATS = ("R8", "R16", "R16F", "R32F", "R8I", "R16I", "R32I", "R8UI", 
                     "DEPTH_COMPONENT16", "DEPTH_COMPONENT24", "DEPTH_COMPONENT32F", "DEPTH32F_STENCIL8")
 TRANSFORM_ORDERS = ("T_R_S", "T_S_R", "R_T_S", "R_S_T", "S_R_T", "S_T_R")
 RUN_MODES = ("DONT_RUN", "RUN_ALWAYS", "SKIP_FIRST_FRAME", "RUN_ONCE", "RUN_EVEN", "RUN_ODD")
-PASS_CLASSES_SUPPORTED = ("default", "quad")
+PASS_CLASSES_SUPPORTED = ("default", "quad", "depthmap", "depthmap2")
+SHADOW_PASS_CLASSES = ("depthmap", "depthmap2")  # depthmap2 is Nau3D's plugin of the same pass
 PASS_CLASSES_KNOWN = {
     "compute": "compute passes need compute shaders and image/buffer bindings, which nauscat does not run yet",
     "mesh": "mesh-shader passes need GL_NV_mesh_shader, which llvmpipe and nauscat do not provide",
-    "depthmap": "shadow-map passes (class depthmap) are not implemented yet",
-    "depthmap2": "depthmap2 is a Nau3D plugin pass (shadow maps), not implemented",
     "profiler": "profiler passes draw Nau3D's GUI profiler, which nauscat has no equivalent for",
     "rt": "rt passes need NVIDIA OptiX 7",
     "optix": "optix passes need NVIDIA OptiX (legacy)",

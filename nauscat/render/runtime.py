@@ -249,6 +249,8 @@ class Runtime:
         dc.viewport = vp_values
         dc.lights = [self.lights[n] for n in p.lights]
         dc.render_target = run.target.definition if run.target else None
+        if p.pass_class in ("depthmap", "depthmap2"):
+            self._fit_light_camera(p)
         if p.camera:
             dc.camera = self.cameras[p.camera]
             dc.matrices = self._matrices(dc.camera, vp_values["ABSOLUTE_RATIO"])
@@ -292,6 +294,37 @@ class Runtime:
                 smp.clear(location=unit)
         fbo.depth_mask = True
         _colour_mask(fbo, (True,) * 4)
+
+    def _fit_light_camera(self, p: m.Pass) -> None:
+        """Point the shadow pass's light camera along its first light and fit it to the bounding
+        sphere of the pass's scenes: orthographic for a directional light (SPOT_CUTOFF 180), a 60°
+        perspective from the light's POSITION otherwise (Nau3D's choice)."""
+        light = self.lights[p.lights[0]]
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        for name in p.scenes:
+            for item in self.resources.scene(name):
+                a, b = item.mesh.bounds()
+                corners = np.array([[x, y, z, 1.0] for x in (a[0], b[0]) for y in (a[1], b[1]) for z in (a[2], b[2])])
+                world = corners @ item.model.T
+                lo, hi = np.minimum(lo, world[:, :3].min(axis=0)), np.maximum(hi, world[:, :3].max(axis=0))
+        if not np.isfinite(lo).all():
+            lo, hi = -np.ones(3), np.ones(3)
+        centre = (lo + hi) / 2
+        radius = max(float(np.linalg.norm(hi - lo)) / 2, 1e-6)
+        d = np.asarray(light.values["DIRECTION"][:3], float)
+        d = d / np.linalg.norm(d) if np.linalg.norm(d) > 0 else np.array([0.0, -1.0, 0.0])
+        up = (0.0, 1.0, 0.0, 0.0) if abs(d[1]) < 0.99 else (1.0, 0.0, 0.0, 0.0)
+        cam = self.cameras[p.camera].values
+        if light.values["SPOT_CUTOFF"] >= 180:
+            cam.update(TYPE="ORTHO", POSITION=(*(centre - d * 2 * radius), 1.0), VIEW=(*d, 0.0), UP=up,
+                       LEFT=-radius, RIGHT=radius, BOTTOM=-radius, TOP=radius, NEAR=radius * 0.5,
+                       FAR=radius * 3.5)
+        else:
+            pos = np.asarray(light.values["POSITION"][:3], float)
+            view = centre - pos
+            dist = float(np.linalg.norm(view))
+            cam.update(TYPE="PERSPECTIVE", FOV=60.0, POSITION=(*pos, 1.0), VIEW=(*(view / max(dist, 1e-9)), 0.0),
+                       UP=up, NEAR=max(dist - radius, dist * 1e-3), FAR=dist + radius)
 
     def _matrices(self, camera: m.Camera, aspect: float) -> CameraMatrices:
         key = CameraMatrices.key(camera.values, aspect)
