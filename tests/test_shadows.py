@@ -2,7 +2,6 @@
 depth map, and a shadow that falls on the side away from the light."""
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import nauscat
