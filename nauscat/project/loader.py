@@ -969,20 +969,20 @@ class _Loader:
         pipelines = []
         for c in self._items(node, "pipeline", allowed=("default", "mode")):
             self.check_attrs(c, required=("name",), allowed=("defaultCamera", "frameCount"), ignored=("default",))
-            passes = []
+            pipeline = m.Pipeline(c.get("name", ""), [], c.get("defaultCamera"),
+                                  self.number(c, "frameCount", "uint", 0) or 0, c.loc)
             for child in c.children:
                 if child.tag == "pass":
                     p = self.load_pass(child, c.get("name", ""), c.get("defaultCamera"))
                     if p:
-                        passes.append(p)
+                        pipeline.passes.append(p)
                 elif child.tag in ("preScript", "testScript", "postScript"):
-                    self.script_refused(child)
+                    self.load_script(child, pipeline)
                 else:
                     self.unknown_child(child, c, ["pass", "preScript", "testScript", "postScript"])
-            if not passes:
+            if not pipeline.passes:
                 self.err(f"pipeline '{c.get('name')}' has no usable <pass>", c.loc)
-            pipelines.append(m.Pipeline(c.get("name", ""), passes, c.get("defaultCamera"),
-                                        self.number(c, "frameCount", "uint", 0) or 0, c.loc))
+            pipelines.append(pipeline)
         names = [p.name for p in pipelines]
         active = node.get("default") or (names[0] if names else "")
         if node.get("default") and node.get("default") not in names:
@@ -1006,11 +1006,30 @@ class _Loader:
                 values["TYPE"] = "ORTHO"
                 cameras[name] = m.Camera(name, "CAMERA", values, p.loc, [])
 
-    def script_refused(self, node: Node) -> None:
-        f = node.get("file", "")
-        kind = "Lua scripts" if f.lower().endswith(".lua") else "pipeline scripts"
-        self.err(f"<{node.tag} file='{f}' script='{node.get('script', '')}'>: {kind} are not supported "
-                 "(Nau3D ran Lua here)", node.loc, demotable=True)
+    def load_script(self, node: Node, owner) -> None:
+        """Python scripts where Nau3D had Lua: a .py file and a function name. Lua is refused."""
+        allowed = ("file", "script") + (("TEST_MODE",) if node.tag == "testScript" else ())
+        self.check_attrs(node, required=("file", "script"), allowed=allowed)
+        rel = node.get("file", "")
+        if rel.lower().endswith(".lua"):
+            self.err(f"<{node.tag} file='{rel}'>: Lua scripts are not run by nauscat; write the function "
+                     f"'{node.get('script', '')}' in Python (a .py file) with getAttr/setAttr", node.attr_loc("file"),
+                     demotable=True)
+            return
+        if not rel.lower().endswith(".py"):
+            self.err(f"<{node.tag} file='{rel}'>: scripts are Python files (.py)", node.attr_loc("file"))
+            return
+        mode = node.get("TEST_MODE", "RUN_IF")
+        if mode not in ("RUN_IF", "RUN_WHILE"):
+            self.err(f"TEST_MODE '{mode}' is not allowed; valid: RUN_IF, RUN_WHILE", node.attr_loc("TEST_MODE"))
+            return
+        kind = node.tag[:-len("Script")]
+        if kind in owner.scripts:
+            self.err(f"a second <{node.tag}>: one of each per pipeline or pass", node.loc)
+            return
+        path = self.find_file(self.project_dir, rel, node, "file", "script file")
+        if path:
+            owner.scripts[kind] = m.Script(kind, path, node.get("script", ""), mode, node.loc)
 
     PASS_TAGS = ("mode", "testScript", "preScript", "postScript", "preProcess", "postProcess", "scenes", "texture",
                  "material", "materials", "viewport", "viewports", "renderTarget", "lights", "injectionMaps",
@@ -1046,7 +1065,7 @@ class _Loader:
                     p.mode = mode
                     p.values["RUN_MODE"] = mode
             elif tag in ("testScript", "preScript", "postScript"):
-                self.script_refused(child)
+                self.load_script(child, p)
             elif tag in ("preProcess", "postProcess"):
                 self.err(f"<{tag}> (texture/buffer clears and mipmaps around a pass) is not supported",
                          child.loc, demotable=True)

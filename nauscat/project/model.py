@@ -210,6 +210,7 @@ class Pass(Attributed):
     quad_texture: str | None = None
     quad_material: str | None = None
     instances: int = 0
+    scripts: dict[str, Script] = field(default_factory=dict)
 
     @property
     def full_name(self) -> str:
@@ -222,6 +223,18 @@ class Pipeline:
     passes: list[Pass]
     default_camera: str | None
     frame_count: int
+    loc: Location
+    scripts: dict[str, "Script"] = field(default_factory=dict)  # "pre" | "test" | "post"
+
+
+@dataclass
+class Script:
+    """A Python function where Nau3D called Lua: `<preScript file="x.py" script="fn"/>`."""
+
+    kind: str  # "pre" | "test" | "post"
+    path: str
+    function: str
+    test_mode: str  # RUN_IF | RUN_WHILE (test scripts)
     loc: Location
 
 

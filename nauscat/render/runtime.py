@@ -112,6 +112,8 @@ class Runtime:
         self._matrix_cache: dict[str, tuple] = {}
         self._states: dict[tuple, tuple] = {}
         self._sampled: set[int] = set()  # ids of textures sampled since the last memory barrier
+        self._script_host = None
+        self._pipeline_ended = False
         self._runs: list[PassRun] = []
         try:
             for pp in self.plan.live:
@@ -189,15 +191,20 @@ class Runtime:
 
     def render_frame(self, observer=None) -> None:
         ctx = self.ctx
+        pipeline = self.plan.pipeline
+        if pipeline.scripts and not self._pipeline_frame(pipeline):
+            self.frame += 1
+            self.renderer_values["FRAME_COUNT"] = self.frame
+            return
         for run in self._runs:
             if not self._runs_this_frame(run.pass_):
                 continue
             if observer is None:
-                self._execute(run)
+                self._run_pass(run)
                 continue
             ctx.finish()
             start = time.perf_counter()
-            self._execute(run)
+            self._run_pass(run)
             ctx.finish()
             observer(run.pass_, time.perf_counter() - start)
         err = ctx.error
@@ -205,6 +212,57 @@ class Runtime:
             raise GLError(f"OpenGL reported {err} during frame {self.frame}")
         self.frame += 1
         self.renderer_values["FRAME_COUNT"] = self.frame
+
+    def _pipeline_frame(self, pipeline: m.Pipeline) -> bool:
+        """Pipeline scripts: preScript on frame 0, testScript every frame (False ends the pipeline,
+        and its postScript runs once)."""
+        scripts = self._scripts()
+        if self._pipeline_ended:
+            return False
+        if self.frame == 0 and "pre" in pipeline.scripts:
+            scripts.call(pipeline.scripts["pre"], None)
+        if "test" in pipeline.scripts and not scripts.call(pipeline.scripts["test"], None):
+            self._pipeline_ended = True
+            if "post" in pipeline.scripts:
+                scripts.call(pipeline.scripts["post"], None)
+            return False
+        return True
+
+    def _run_pass(self, run: PassRun) -> None:
+        """A pass with its scripts: preScript, then (RUN_IF) once if the test says so, or (RUN_WHILE)
+        again and again while it does, then postScript."""
+        p = run.pass_
+        if not p.scripts:
+            self._execute(run)
+            return
+        from .scripts import MAX_WHILE, ScriptError
+
+        scripts = self._scripts()
+        if "pre" in p.scripts:
+            scripts.call(p.scripts["pre"], p)
+        test = p.scripts.get("test")
+        if test is None:
+            self._execute(run)
+        elif test.test_mode == "RUN_IF":
+            if scripts.call(test, p):
+                self._execute(run)
+        else:
+            for _ in range(MAX_WHILE):
+                if not scripts.call(test, p):
+                    break
+                self._execute(run)
+            else:
+                raise ScriptError(f"testScript '{test.function}' (RUN_WHILE) was still true after {MAX_WHILE} runs",
+                                  test.loc)
+        if "post" in p.scripts:
+            scripts.call(p.scripts["post"], p)
+
+    def _scripts(self):
+        if self._script_host is None:
+            from .scripts import Scripts
+
+            self._script_host = Scripts(self)
+        return self._script_host
 
     def _runs_this_frame(self, p: m.Pass) -> bool:
         f, mode = self.frame, p.mode

@@ -1,0 +1,117 @@
+"""Python scripts where Nau3D ran Lua: a function in a .py file, called before a pass or pipeline
+(preScript), to decide whether it runs (testScript), and after it (postScript). The module gets
+`getAttr` and `setAttr` over the same (type, context, component, id) triples as `<valueof>`."""
+from __future__ import annotations
+
+import importlib.util
+import traceback
+from typing import Any
+
+from ..errors import Location, NauscatError
+from ..project import model as m
+
+MAX_WHILE = 10000  # a RUN_WHILE test that never says False is a bug, not a long render
+
+
+class ScriptError(NauscatError):
+    """A user script failed; located at the script's line."""
+
+
+class ScriptAPI:
+    """getAttr/setAttr over the runtime's state (its copies of cameras, lights, passes and the
+    RENDERER attributes), checked against the attribute registry."""
+
+    def __init__(self, runtime):
+        self.rt = runtime
+        self.current_pass: m.Pass | None = None
+
+    def _target(self, type_name: str, context: str, component: str, index: int):
+        rt = self.rt
+        registry = rt.project.registry
+        if type_name not in ("RENDERER", "CAMERA", "LIGHT", "PASS"):
+            raise NauscatError(f"getAttr/setAttr: type '{type_name}' is not scriptable; valid: RENDERER, CAMERA, "
+                               "LIGHT, PASS")
+        if component not in registry[type_name]:
+            raise NauscatError(f"getAttr/setAttr: {type_name} has no attribute '{component}'; valid: "
+                               f"{', '.join(registry[type_name].defs)}")
+        p = self.current_pass
+        if type_name == "RENDERER":
+            return rt.renderer_values, registry[type_name][component]
+        if type_name == "CAMERA":
+            name = p.camera if context == "CURRENT" and p is not None else context
+            if name not in rt.cameras:
+                raise NauscatError(f"getAttr/setAttr: no camera '{name}'; cameras: {', '.join(rt.cameras)}")
+            return rt.cameras[name].values, registry[type_name][component]
+        if type_name == "LIGHT":
+            if context == "CURRENT":
+                name = p.lights[index] if p is not None and index < len(p.lights) else None
+            else:
+                name = context
+            if name not in rt.lights:
+                raise NauscatError(f"getAttr/setAttr: no light '{context}' (id {index}); lights: {', '.join(rt.lights)}")
+            return rt.lights[name].values, registry[type_name][component]
+        target = p if context == "CURRENT" else rt.pass_by_full_name(context)
+        if target is None:
+            raise NauscatError(f"getAttr/setAttr: no pass '{context}'")
+        return target.values, registry[type_name][component]
+
+    def getAttr(self, type_name: str, context: str, component: str, index: int = 0) -> Any:
+        values, _ = self._target(type_name, context, component, index)
+        if component == "FRAME_COUNT":
+            return self.rt.frame
+        return values.get(component)
+
+    def setAttr(self, type_name: str, context: str, component: str, index: int, value: Any) -> None:
+        values, adef = self._target(type_name, context, component, index)
+        if adef.readonly:
+            raise NauscatError(f"setAttr: {type_name}.{component} is read-only")
+        old = values.get(component)
+        if isinstance(old, tuple):
+            value = tuple(float(v) for v in value)
+            if len(value) != len(old):
+                raise NauscatError(f"setAttr: {type_name}.{component} takes {len(old)} values, got {len(value)}")
+        elif isinstance(old, bool):
+            value = bool(value)
+        elif isinstance(old, int):
+            value = int(value)
+        elif isinstance(old, float):
+            value = float(value)
+        values[component] = value
+
+
+class Scripts:
+    def __init__(self, runtime):
+        self.api = ScriptAPI(runtime)
+        self.modules: dict[str, Any] = {}
+
+    def _function(self, script: m.Script):
+        module = self.modules.get(script.path)
+        if module is None:
+            spec = importlib.util.spec_from_file_location(f"nauscat_script_{len(self.modules)}", script.path)
+            module = importlib.util.module_from_spec(spec)
+            module.getAttr, module.setAttr = self.api.getAttr, self.api.setAttr  # Nau3D's globals
+            try:
+                spec.loader.exec_module(module)
+            except Exception as exc:
+                raise self._located(exc, script) from None
+            self.modules[script.path] = module
+        fn = getattr(module, script.function, None)
+        if not callable(fn):
+            raise ScriptError(f"script file {script.path} has no function '{script.function}'", script.loc)
+        return fn
+
+    def call(self, script: m.Script, current: m.Pass | None):
+        self.api.current_pass = current
+        fn = self._function(script)
+        try:
+            return fn()
+        except NauscatError as exc:
+            raise ScriptError(f"{script.function}() in {script.path}: {exc.format()}", script.loc) from None
+        except Exception as exc:
+            raise self._located(exc, script) from None
+
+    @staticmethod
+    def _located(exc: Exception, script: m.Script) -> ScriptError:
+        frames = [f for f in traceback.extract_tb(exc.__traceback__) if f.filename == script.path]
+        where = Location.at(script.path, frames[-1].lineno) if frames else script.loc
+        return ScriptError(f"{type(exc).__name__} in script '{script.function}': {exc}", where)
