@@ -188,8 +188,12 @@ class Resources:
         if items is not None:
             return items
         scene = self.project.scenes.get(name)
+        if scene is None and name in self.project.cameras:
+            items = [SceneItem(self.frustum(self.project.cameras[name]), np.eye(4), "__Light Grey")]
+            self.scene_items[name] = items
+            return items
         if scene is None:
-            raise LoadError(f"scene '{name}' is not defined (a camera's frustum scene is not drawn by nauscat)")
+            raise LoadError(f"scene '{name}' is not defined")
         scene_matrix = model_matrix(scene.values)
         items = []
         for g in scene.geometries:
@@ -221,6 +225,19 @@ class Resources:
         items += [SceneItem(mesh, scene_matrix, mesh.material) for mesh in meshes]
         self.scene_items[name] = items
         return items
+
+    def frustum(self, camera: m.Camera) -> Mesh:
+        """Every Nau3D camera is also a scene: its view frustum as lines (square aspect)."""
+        from .transforms import CameraMatrices
+
+        mats = CameraMatrices(camera.values, 1.0)
+        inv = np.linalg.inv(mats.projection_view)
+        corners = np.array([[x, y, z, 1.0] for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)]) @ inv.T
+        corners = (corners / corners[:, 3:]).astype("f4")
+        edges = [0, 1, 1, 3, 3, 2, 2, 0, 4, 5, 5, 7, 7, 6, 6, 4, 0, 4, 1, 5, 2, 6, 3, 7]
+        normal = np.tile(np.array([0, 0, 1], "f4"), (8, 1))
+        return Mesh(f"{camera.name} frustum", "__Light Grey", "LINES", {"position": corners, "normal": normal},
+                    np.array(edges, dtype="u4"))
 
     def vao(self, mesh: Mesh, program):
         key = (id(mesh), id(program))
