@@ -275,6 +275,10 @@ class _Loader:
         if not exists:
             self.err(f"{what} not found: '{rel}' (looked for {path})", node.attr_loc(attr), demotable=True)
             return None
+        if not os.path.isfile(path):
+            kind = "a directory" if os.path.isdir(path) else "not a regular file"
+            self.err(f"{what} '{rel}' is {kind} ({path})", node.attr_loc(attr))
+            return None
         self.check_inside(path, rel, node, attr, what)
         return path
 
@@ -557,7 +561,19 @@ class _Loader:
                             v[a] = value
                     cam.explicit.append(a)
         self.read_props(c, self.registry["CAMERA"], cam, structural=("projection",), setter=setter)
+        self.check_projection(cam, c)
         return cam
+
+    def check_projection(self, cam: m.Camera, node: Node) -> None:
+        """A projection that cannot be inverted is refused here, at the camera, not at render time."""
+        v = cam.values
+        if v["TYPE"] == "PERSPECTIVE":
+            if not (v["NEAR"] > 0 and v["FAR"] > v["NEAR"]):
+                self.err(f"camera '{cam.name}': a perspective camera needs 0 < NEAR < FAR; it has NEAR {v['NEAR']:g}, "
+                         f"FAR {v['FAR']:g}", node.loc)
+        elif v["LEFT"] == v["RIGHT"] or v["BOTTOM"] == v["TOP"] or v["NEAR"] == v["FAR"]:
+            self.err(f"camera '{cam.name}': an orthographic camera needs LEFT != RIGHT, BOTTOM != TOP and NEAR != FAR",
+                     node.loc)
 
     def load_scene(self, c: Node) -> m.Scene | None:
         self.check_attrs(c, required=("name",), allowed=("type", "filename", "param", "physicsMaterial"),
@@ -586,6 +602,9 @@ class _Loader:
             elif child.tag == "folder":
                 self.check_attrs(child, required=("name",))
                 folder, exists = resolve_path(self.project_dir, child.get("name", ""))
+                if exists and not os.path.isdir(folder):
+                    self.err(f"<folder name='{child.get('name')}'> is not a folder ({folder})", child.attr_loc("name"))
+                    continue
                 if not exists:
                     self.err(f"model folder not found: '{child.get('name')}' (looked for {folder})",
                              child.attr_loc("name"), demotable=True)
@@ -642,6 +661,10 @@ class _Loader:
                     if value is not None:
                         if adef.min is not None and value < adef.min:
                             self.err(f"{kind} {p}={value} is too small; the minimum is {adef.min:g}",
+                                     c.attr_loc(p))
+                            continue
+                        if adef.max is not None and value > adef.max:
+                            self.err(f"{kind} {p}={value} is too large; the maximum is {adef.max:g}",
                                      c.attr_loc(p))
                             continue
                         values[p] = value

@@ -285,10 +285,10 @@ def _base_registry() -> dict[str, AttrSet]:
     so.add("ROTATE", "VEC4", _v4(0, 0, 1, 0))
     so.add("TRANSFORM_ORDER", "ENUM", "T_R_S", options=TRANSFORM_ORDERS)
     sph = s("SPHERE")
-    sph.add("STACKS", "UINT", 10, min=2)
-    sph.add("SLICES", "UINT", 10, min=3)
+    sph.add("STACKS", "UINT", 10, min=2, max=4096)  # 4096² vertices is already 16 M: more is a typo
+    sph.add("SLICES", "UINT", 10, min=3, max=4096)
     grid = s("GRID")
-    grid.add("DIVISIONS", "UINT", 10, min=1)
+    grid.add("DIVISIONS", "UINT", 10, min=1, max=4096)
     grid.add("LENGTH", "FLOAT", 1.0, min=0.0)
 
     for n in ("PASS_PRE_PROCESS_TEXTURE", "PASS_POST_PROCESS_TEXTURE"):

@@ -17,7 +17,10 @@ class ValueProblem(ValueError):
 def parse_float(raw: str, constants: dict[str, float]) -> float:
     m = _NUMBER_PREFIX.match(raw)
     if m:
-        value = float(m.group(1))
+        try:
+            value = float(m.group(1))
+        except (ValueError, OverflowError):
+            raise ValueProblem(f"'{raw[:40]}...' is not a usable number") from None
     elif raw.strip() in constants:
         value = float(constants[raw.strip()])
     else:
@@ -31,7 +34,10 @@ def parse_float(raw: str, constants: dict[str, float]) -> float:
 def parse_int(raw: str, constants: dict[str, float]) -> int:
     m = _INT_PREFIX.match(raw)
     if m:
-        return int(m.group(1))
+        digits = m.group(1)
+        if len(digits.lstrip("+-")) > 18:  # beyond any size a scene can use (and Python's int limit)
+            raise ValueProblem(f"'{raw[:24]}...' has {len(digits)} digits: too large an integer")
+        return int(digits)
     if raw.strip() in constants:
         return int(constants[raw.strip()])
     # sscanf("%d") on ".5" fails, so a leading-dot fraction is a constant lookup miss, as in Nau

@@ -74,12 +74,18 @@ class Node:
 def read_file(path: str, *, strict: bool = False) -> Node:
     """Read `path` and return its root node. Raises LoadError with file:line:col on bad input."""
     try:
+        if not os.path.exists(path):
+            raise FileNotFoundError(path)
+        if os.path.isdir(path):
+            raise IsADirectoryError(path)
+        if not os.path.isfile(path):
+            raise LoadError(f"not a regular file: {path} (a device or pipe is not a project file)")
         size = os.path.getsize(path)
         if size > MAX_FILE_BYTES:
             raise LoadError(f"file is {size} bytes, larger than the {MAX_FILE_BYTES}-byte limit for a project file",
                             Location.at(path, 1))
         with open(path, "rb") as fh:
-            raw = fh.read()
+            raw = fh.read(MAX_FILE_BYTES + 1)  # bounded even if the file grows while we read
     except FileNotFoundError:
         raise LoadError(f"file not found: {path}") from None
     except IsADirectoryError:
@@ -98,7 +104,7 @@ def _decode(raw: bytes) -> str:
     if m:
         try:
             return raw.decode(m.group(1).decode("ascii"), errors="replace")
-        except LookupError:
+        except (LookupError, UnicodeError, ValueError):  # unknown, or not a text encoding (idna...)
             pass
     return raw.decode("utf-8", errors="replace")
 
@@ -316,6 +322,8 @@ class _Tokenizer:
     def _element(self, lt: int) -> tuple[Node, int, bool]:
         text, n = self.text, self.n
         m = _NAME.match(text, lt + 1)
+        if not m:
+            self.fail("an element name starts with an ASCII letter, '_' or ':'", lt + 1)
         node = Node(m.group(0), self.src, lt + 1)
         i = m.end()
         while True:
@@ -365,9 +373,9 @@ class _Tokenizer:
         def repl(m: re.Match) -> str:
             ref = m.group(1)
             if ref.startswith("#x"):
-                return _char(int(ref[2:], 16))
+                return _char(_int_or_big(ref[2:], 16))
             if ref.startswith("#"):
-                return _char(int(ref[1:]))
+                return _char(_int_or_big(ref[1:], 10))
             if ref in _PREDEFINED:
                 return _PREDEFINED[ref]
             self.fail(f"undefined entity '&{ref};': only &lt; &gt; &amp; &quot; &apos; and character "
@@ -382,3 +390,10 @@ def _char(code: int) -> str:
         return chr(code)
     except (ValueError, OverflowError):
         return "\ufffd"
+
+
+def _int_or_big(text: str, base: int) -> int:
+    """A character reference's number; one too long to convert is simply not a character."""
+    if len(text) > 12:
+        return -1
+    return int(text, base)

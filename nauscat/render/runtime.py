@@ -388,7 +388,11 @@ class Runtime:
         key = CameraMatrices.key(camera.values, aspect)
         cached = self._matrix_cache.get(camera.name)
         if cached is None or cached[0] != key:
-            cached = (key, CameraMatrices(camera.values, aspect))
+            try:
+                cached = (key, CameraMatrices(camera.values, aspect))
+            except (np.linalg.LinAlgError, ZeroDivisionError, ValueError) as exc:
+                raise NauscatError(f"camera '{camera.name}' has a degenerate projection or view ({exc}): check "
+                                   "NEAR/FAR, LEFT/RIGHT/BOTTOM/TOP and that VIEW is not zero", camera.loc) from None
             self._matrix_cache[camera.name] = cached
         return cached[1]
 
