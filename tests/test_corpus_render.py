@@ -33,7 +33,6 @@ def write_obj(path: Path) -> None:
 
 def write_bench(path: Path) -> None:
     """For the shadow testbench: a 60 x 60 floor and a 6-unit block on it, so a shadow has room."""
-    quads = []
     def box(x0, x1, y0, y1, z0, z1):
         v = [(x, y, z) for x in (x0, x1) for y in (y0, y1) for z in (z0, z1)]
         faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
