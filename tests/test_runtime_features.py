@@ -368,3 +368,16 @@ def test_geometry_shader_stage(write_files, runtime_factory):
     assert tuple(img[LEFT_PX]) == (255, 128, 64, 255)
     # the material binds 'diffuse', which the geometry-shader program does not use: reported, not fatal
     assert any("diffuse" in d.message and "no active uniform" in d.message for d in rt.diagnostics)
+
+
+def test_builtin_emission_materials_draw_their_colour(write_files, runtime_factory):
+    xml = project_xml("").replace('<scenes><scene name="Tris"><file name="two.obj"/></scene></scenes>', """
+        <scenes><scene name="Tris">
+          <geometry name="b" type="BOX" material="__Emission Purple"><SCALE x=0.5 y=0.5 z=0.5 /></geometry>
+        </scene></scenes>""")
+    _, img = render(write_files, runtime_factory, files={"p.xml": xml})
+    assert tuple(img[16, 16][:3]) == (255, 0, 255)  # emission only: no light, no ambient
+    from nauscat.project.loader import BUILTIN_MLIB
+
+    lib = nauscat.load_library(BUILTIN_MLIB)
+    assert {"__Emission White", "__Emission Yellow", "__Black", "__Light Grey", "__Quad"} <= set(lib.materials)
