@@ -8,6 +8,15 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
+# the vertex shader of the tests' quad passes: the quad as it is, its texture coordinates passed on
+QUAD_VS = """
+#version 330
+in vec4 position;
+in vec2 texCoord0;
+out vec2 uv;
+void main() { uv = texCoord0; gl_Position = vec4(position.xy, 0.0, 1.0); }
+"""
+
 
 @pytest.fixture(scope="session")
 def gl_ctx():

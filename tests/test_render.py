@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import nauscat
+from tests.conftest import QUAD_VS
 from nauscat.errors import NauscatError, ShaderError
 
 SIZE = 64
@@ -183,13 +184,6 @@ FLOAT_MLIB = """
     </material>
   </materials>
 </materialLib>
-"""
-QUAD_VS = """
-#version 330
-in vec4 position;
-in vec2 texCoord0;
-out vec2 uv;
-void main() { uv = texCoord0; gl_Position = vec4(position.xy, 0.0, 1.0); }
 """
 PRODUCE_FS = """
 #version 330
