@@ -24,7 +24,6 @@ EARTH = REPO / "projects" / "earth-from-space"
 SUNRISE = REPO / "projects" / "sunrise"
 PAGE = os.sysconf("SC_PAGE_SIZE")
 MiB = 1024 * 1024
-RESOURCE_KINDS = ("programs", "textures", "vaos", "vbos", "samplers", "targets")
 
 
 def rss() -> int:
@@ -38,7 +37,7 @@ def open_fds() -> int:
 
 
 def gl_objects(rt) -> dict[str, int]:
-    return {k: len(getattr(rt.resources, k)) for k in RESOURCE_KINDS}
+    return rt.resources.counts()
 
 
 # ------------------------------------------------------------------------------- many frames
@@ -93,7 +92,7 @@ def test_30_load_render_release_cycles_do_not_grow(gl_ctx):
             held = gl_objects(rt)
         finally:
             rt.release()
-        assert gl_objects(rt) == dict.fromkeys(RESOURCE_KINDS, 0), "release() left objects behind"
+        assert gl_objects(rt) == dict.fromkeys(rt.resources.KINDS, 0), "release() left objects behind"
         assert held["programs"] and held["targets"]
         if cycle == 4:
             base_rss, base_fds = rss(), open_fds()

@@ -268,6 +268,13 @@ class Resources:
         self.vaos[key] = vao
         return vao
 
+    KINDS = ("programs", "textures", "vaos", "vbos", "samplers", "targets")
+
+    def counts(self) -> dict[str, int]:
+        """How many GL objects of each kind are held (moderngl has no global counter: leak checks
+        count what the runtime holds)."""
+        return {kind: len(getattr(self, kind)) for kind in self.KINDS}
+
     def release(self) -> None:
         for group in (self.vaos.values(), self.programs.values(), self.samplers.values()):
             for obj in group:
