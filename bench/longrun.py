@@ -42,7 +42,6 @@ DEFAULT_JSON = os.path.join(HERE, "results", "longrun.json")
 SCENES = ["projects/earth-from-space/unity.xml", "projects/earth-from-space/gpugems.xml",
           "projects/sunrise/unity.xml"]
 CYCLE_PROJECT = "projects/earth-from-space/unity.xml"
-RESOURCE_KINDS = ("programs", "textures", "vaos", "vbos", "samplers", "targets")
 EVERY = 50
 MiB = 1024 * 1024
 
@@ -66,7 +65,7 @@ def open_fds() -> int:
 
 
 def gl_objects(rt) -> dict[str, int]:
-    return {k: len(getattr(rt.resources, k)) for k in RESOURCE_KINDS}
+    return rt.resources.counts()
 
 
 def growth(samples: list[dict], key: str, warmup: int) -> dict:
@@ -212,6 +211,8 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--output", default=DEFAULT_JSON, help="JSON file to write")
     ap.add_argument("--part", help=argparse.SUPPRESS)  # internal: run one part, print its JSON
     args = ap.parse_args(argv)
+    if args.frames <= EVERY or args.cycles <= EVERY:
+        ap.error(f"--frames and --cycles must exceed the {EVERY}-step warm-up growth is measured after")
     size = tuple(int(v) for v in args.size.lower().split("x"))
     if args.part:
         print(json.dumps(_part(args.part, args, size)))
