@@ -10,14 +10,24 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from .errors import Diagnostic, GLError, LoadError, Location, NauscatError, ShaderError
-from . import passes  # registers the pass classes with the project layer
-from .project.loader import load, load_library
-from .project.plan import make_plan
+ERRORS = ("NauscatError", "LoadError", "ShaderError", "GLError", "Diagnostic", "Location")
 
 
 def __getattr__(name):
-    # the GL runtime is imported on first use, so loading and validating never touch OpenGL
+    # imported on first use: `nauscat --help` loads neither numpy nor the project layer, and loading and
+    # validating never touch OpenGL (the pass classes register with the project layer on its first lookup)
+    if name in ERRORS:
+        from . import errors
+
+        return getattr(errors, name)
+    if name in ("load", "load_library"):
+        from .project import loader
+
+        return getattr(loader, name)
+    if name == "make_plan":
+        from .project.plan import make_plan
+
+        return make_plan
     if name == "Runtime":
         from .render.runtime import Runtime
 

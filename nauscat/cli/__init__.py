@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import sys
 
-from ..errors import NauscatError, printable
 from .parser import build_parser
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_GL, EXIT_INTERNAL, EXIT_TIMEOUT, EXIT_INTERRUPTED = 0, 2, 3, 70, 124, 130
@@ -19,6 +18,8 @@ EXIT_OK, EXIT_BAD_INPUT, EXIT_GL, EXIT_INTERNAL, EXIT_TIMEOUT, EXIT_INTERRUPTED 
 
 def say(text: str = "", err: bool = False) -> None:
     """Print, with terminal control characters escaped (names come from untrusted files)."""
+    from ..errors import printable  # here, not at import: `nauscat --help` imports no dataclasses
+
     print(printable(text), file=sys.stderr if err else sys.stdout)
 
 
@@ -63,6 +64,7 @@ def run(args) -> int:
 
 
 def _run(args) -> int:
+    from ..errors import NauscatError
     from .commands import COMMANDS
 
     try:

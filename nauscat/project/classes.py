@@ -1,9 +1,11 @@
 """The table of pass classes the loader and the plan consult. The classes themselves live in
-`nauscat.passes` (one module each), which registers them here when nauscat is imported: the project
-layer asks the table, it never imports a class."""
+`nauscat.passes` (one module each), which registers them here: the project layer asks the table, it
+never imports a class. The provider package is imported on the table's first lookup (not when nauscat
+is imported, so that `nauscat --help` loads no numpy)."""
 from __future__ import annotations
 
 import difflib
+import importlib
 
 CLASSES: dict[str, object] = {}  # class name -> pass class (nauscat.passes.base.PassClass)
 
@@ -19,18 +21,28 @@ REFUSED = {
 }
 
 
+PROVIDER = "nauscat.passes"  # the package whose import registers the classes
+
+
 def register(name: str, cls) -> None:
     CLASSES[name] = cls
     REFUSED.pop(name, None)
 
 
+def table() -> dict[str, object]:
+    """The registered classes, importing their provider on the first call."""
+    if not CLASSES:
+        importlib.import_module(PROVIDER)
+    return CLASSES
+
+
 def get(name: str):
-    return CLASSES.get(name)
+    return table().get(name)
 
 
 def refusal(pass_name: str, class_name: str) -> str:
     """Why a pass of this class cannot be loaded, naming the classes nauscat runs."""
-    runs = ", ".join(CLASSES)
+    runs = ", ".join(table())
     if class_name in REFUSED:
         return f"pass '{pass_name}' of class '{class_name}' cannot run: {REFUSED[class_name]}; nauscat runs classes: {runs}"
     close = difflib.get_close_matches(class_name, list(CLASSES), n=1, cutoff=0.6)
