@@ -49,7 +49,7 @@ if ROOT not in sys.path:  # run from a checkout without installing
     sys.path.insert(0, ROOT)
 
 import nauscat  # noqa: E402
-from nauscat.render.runtime import Runtime  # noqa: E402
+from nauscat.render.execution.runtime import Runtime  # noqa: E402
 
 PAGE = os.sysconf("SC_PAGE_SIZE")
 
@@ -109,7 +109,7 @@ def run_cycles(path: str, cycles: int, size: tuple[int, int], shared: bool = Fal
     full = os.path.join(ROOT, path)
     ctx = None
     if shared:
-        from nauscat.render.context import create_standalone
+        from nauscat.render.gl.context import create_standalone
 
         ctx = create_standalone()
     samples = [{"cycle": 0, "rss": rss(), "fds": open_fds(), "objects": None}]

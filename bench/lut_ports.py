@@ -359,7 +359,7 @@ def main(argv=None):
     if args.frames < 20:
         ap.error("--frames: at least 20 (the medians are of 20 frames or more)")
     size = tuple(int(v) for v in args.size.lower().split("x"))
-    from nauscat.render.context import create_standalone
+    from nauscat.render.gl.context import create_standalone
     from nauscat.studies.bench import cache_dir
 
     ctx = create_standalone()

@@ -151,7 +151,7 @@ def views(size: int, render: bool, quick: bool) -> list[dict]:
 def _port_distance(project, pipeline, size, truth_img, full_img, sky):
     """Relative distance of the Unity port's sky pass (tone map undone) from the truth, on sky pixels
     the port can represent (not saturated, 2 px from the limb)."""
-    from nauscat.render.runtime import Runtime
+    from nauscat.render.execution.runtime import Runtime
     from nauscat.studies.bench import _erode, linear_sky
     from nauscat.studies.reference import exposure_of
 

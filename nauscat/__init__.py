@@ -29,7 +29,7 @@ def __getattr__(name):
 
         return make_plan
     if name == "Runtime":
-        from .render.runtime import Runtime
+        from .render.execution.runtime import Runtime
 
         return Runtime
     if name in ("compare", "Comparison", "Tolerance", "Mapping"):

@@ -21,7 +21,7 @@ void main() { uv = texCoord0; gl_Position = vec4(position.xy, 0.0, 1.0); }
 @pytest.fixture(scope="session")
 def gl_ctx():
     """A real llvmpipe (or GPU) context through EGL. Render tests are never mocked."""
-    from nauscat.render.context import create_standalone
+    from nauscat.render.gl.context import create_standalone
 
     ctx = create_standalone()
     yield ctx
@@ -45,7 +45,7 @@ def write_files(tmp_path):
 @pytest.fixture
 def runtime_factory(gl_ctx):
     """Runtimes sharing the session context; each is released (and ctx.error checked) at teardown."""
-    from nauscat.render.runtime import Runtime
+    from nauscat.render.execution.runtime import Runtime
 
     made = []
 

@@ -15,7 +15,7 @@ import pytest
 
 import nauscat
 from nauscat.errors import LoadError
-from nauscat.render.resources import random_content
+from nauscat.render.resources.store import random_content
 from conftest import QUAD_VS
 from test_models import STL
 
@@ -595,7 +595,7 @@ def test_a_layered_target_is_captured_and_compared_layer_by_layer(write_files, g
 
     from nauscat.captures import save
     from nauscat.comparison.diff import compare_captures
-    from nauscat.render.capture import capture
+    from nauscat.render.execution.capture import capture
 
     mlib = """
  <renderTargets><renderTarget name="rt"><SIZE width="8" height="4"/><LAYERS value="2"/>

@@ -141,7 +141,7 @@ def test_a_project_against_itself_is_exact(gl_ctx):
 
 
 def test_capture_folder_round_trip(gl_ctx, tmp_path):
-    from nauscat.render.capture import capture
+    from nauscat.render.execution.capture import capture
 
     project = nauscat.load(str(SPACE / "unity.xml"))
     original = capture(project, size=(24, 20), pipeline="close", ctx=gl_ctx)

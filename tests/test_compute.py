@@ -11,7 +11,7 @@ import pytest
 
 import nauscat
 from nauscat.errors import LoadError, ShaderError
-from nauscat.render.scripts import ScriptAPI
+from nauscat.render.scripting.scripts import ScriptAPI
 
 VS = """#version 430
 in vec4 position;

@@ -13,7 +13,7 @@ import pytest
 
 import nauscat
 from nauscat.errors import ShaderError
-from nauscat.render.scripts import ScriptError
+from nauscat.render.scripting.scripts import ScriptError
 
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"
 MODELS = CORPUS.parent / "models"
@@ -216,7 +216,7 @@ def test_io_refuses_links_and_fifos_in_the_save_folder(write_files, runtime_fact
 
 
 def test_io_writes_are_bounded_per_run(write_files, runtime_factory, tmp_path, monkeypatch):
-    from nauscat.render import luaio
+    from nauscat.render.scripting import luaio
 
     monkeypatch.setattr(luaio, "MAX_WRITE_BYTES", 1000)
     lua = '\nrun = function()\n  local f = io.open("big.txt", "w")\n  for i = 1, 100 do f:write(string.rep("x", 30)) end\nend\n'
@@ -514,7 +514,7 @@ def test_stand_ins_are_placed_in_the_camera_view(tmp_path, runtime_factory, proj
 
 
 def test_io_bounds_the_number_of_files_written(write_files, runtime_factory, tmp_path, monkeypatch):
-    from nauscat.render import luaio
+    from nauscat.render.scripting import luaio
 
     monkeypatch.setattr(luaio, "MAX_FILES", 3)
     lua = '\nrun = function()\n  for i = 1, 5 do io.open("f" .. i, "w"):close() end\nend\n'

@@ -744,7 +744,7 @@ except BaseException as exc:
 def test_unbounded_sphere_tessellation_is_refused():
     result = _run_child("""
 import nauscat
-from nauscat.render.runtime import Runtime
+from nauscat.render.execution.runtime import Runtime
 try:
     project = nauscat.load("projects/earth-from-space/unity.xml", defines={"EARTH_SLICES": 99999999999})
     rt = Runtime(project, size=(16, 16))

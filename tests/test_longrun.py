@@ -81,7 +81,7 @@ CYCLE_RSS_BOUND = 8 * MiB
 
 
 def test_30_load_render_release_cycles_do_not_grow(gl_ctx):
-    from nauscat.render.runtime import Runtime
+    from nauscat.render.execution.runtime import Runtime
 
     path = str(EARTH / "unity.xml")
     samples = []

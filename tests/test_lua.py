@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import nauscat
-from nauscat.render.scripts import ScriptError
+from nauscat.render.scripting.scripts import ScriptError
 from tests.accumulate import CONST_FS, MLIB, QUAD_VS
 
 pytest.importorskip("lupa")
@@ -252,7 +252,7 @@ def test_python_objects_never_reach_lua(write_files, runtime_factory):
 
 
 def test_time_and_memory_are_bounded(write_files, runtime_factory, monkeypatch):
-    from nauscat.render import lua as lua_bridge
+    from nauscat.render.scripting import lua as lua_bridge
 
     monkeypatch.setattr(lua_bridge, "MAX_SECONDS", 0.2)
     spin = "\nspin = function()\n  local n = 0\n  while true do n = n + 1 end\nend\n"

@@ -50,19 +50,19 @@ PASS_NESTED_LIB = ('<textures><texture name="t"><WIDTH value="4"/><HEIGHT value=
                    '<buffers><buffer name="b"><SIZE value="16"/></buffer></buffers>')
 # ... and the modules that act on the attributes of each type: an honoured attribute is named there
 CONSUMERS = {
-    "PASS": ["render/runtime.py", "render/draw.py", "passes", "project/loader/pipelines.py"],
-    "CAMERA": ["render/transforms.py", "project/loader/assets.py", "render/window.py"],
-    "VIEWPORT": ["render/runtime.py", "project/loader/assets.py"],
-    "SCENE": ["render/transforms.py"], "SCENE_OBJECT": ["render/transforms.py"],
-    "RENDER_TARGET": ["render/runtime.py", "render/resources.py", "project/loader/libraries.py", "project/model.py"],
-    "TEXTURE": ["render/resources.py", "render/textures.py", "project/loader/libraries.py"],
+    "PASS": ["render/execution/runtime.py", "render/execution/draw.py", "passes", "project/loader/pipelines.py"],
+    "CAMERA": ["render/execution/transforms.py", "project/loader/assets.py", "render/gl/window.py"],
+    "VIEWPORT": ["render/execution/runtime.py", "project/loader/assets.py"],
+    "SCENE": ["render/execution/transforms.py"], "SCENE_OBJECT": ["render/execution/transforms.py"],
+    "RENDER_TARGET": ["render/execution/runtime.py", "render/resources/store.py", "project/loader/libraries.py", "project/model.py"],
+    "TEXTURE": ["render/resources/store.py", "render/resources/textures.py", "project/loader/libraries.py"],
     "ARRAY_OF_TEXTURES": ["project/loader/libraries.py"],
-    "STATE": ["render/glstate.py", "render/draw.py"],
-    "TEXTURE_SAMPLER": ["render/resources.py"],
-    "IMAGE_TEXTURE": ["render/buffers.py", "project/loader/libraries.py"],
-    "BUFFER": ["render/buffers.py", "project/loader/libraries.py"],
-    "BUFFER_BINDING": ["project/model.py", "render/buffers.py"],
-    **{t: ["render/buffers.py"] for t in ("PASS_PRE_PROCESS_TEXTURE", "PASS_POST_PROCESS_TEXTURE",
+    "STATE": ["render/gl/glstate.py", "render/execution/draw.py"],
+    "TEXTURE_SAMPLER": ["render/resources/store.py"],
+    "IMAGE_TEXTURE": ["render/resources/buffers.py", "project/loader/libraries.py"],
+    "BUFFER": ["render/resources/buffers.py", "project/loader/libraries.py"],
+    "BUFFER_BINDING": ["project/model.py", "render/resources/buffers.py"],
+    **{t: ["render/resources/buffers.py"] for t in ("PASS_PRE_PROCESS_TEXTURE", "PASS_POST_PROCESS_TEXTURE",
                                           "PASS_PRE_PROCESS_BUFFER", "PASS_POST_PROCESS_BUFFER")},
 }
 # object types whose every attribute is a value for shaders, read through <valueof> (no other effect)
@@ -178,7 +178,7 @@ def test_each_attribute_is_honoured_or_warned(tmp_path, type_name, name, adef):
 
 
 def test_the_valueof_types_the_loader_accepts_are_the_ones_the_runtime_feeds():
-    from nauscat.render.uniforms import GETTERS
+    from nauscat.render.execution.uniforms import GETTERS
 
     assert set(VALUEOF_TYPES_SUPPORTED) == set(GETTERS)
 
@@ -339,7 +339,7 @@ def test_random_content_textures_are_filled_reproducibly(write_files, runtime_fa
     assert u.min() >= 0.0 and u.max() < 1.0 and abs(u.mean() - 0.5) < 0.012 and abs(u.var() - 1 / 12) < 0.005
     assert abs(n.mean()) < 0.04 and abs(n.std() - 1.0) < 0.03 and n.min() < -3.0 and n.max() > 3.0
     # the quad passes the texture through unchanged, and the same seed gives the same texture
-    from nauscat.render.resources import random_content
+    from nauscat.render.resources.store import random_content
 
     expected = np.frombuffer(random_content("RANDOM_UNIFORM", (64, 64, 4), "f4", 0), np.float32).reshape(64, 64, 4)
     np.testing.assert_array_equal(u[::-1], expected)  # read() is top row first, texture data bottom first

@@ -11,7 +11,7 @@ import pytest
 
 import nauscat
 from nauscat.errors import ShaderError
-from nauscat.render.scripts import ScriptError
+from nauscat.render.scripting.scripts import ScriptError
 from tests.accumulate import CONST_FS, MLIB, QUAD_VS
 
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"
@@ -110,7 +110,7 @@ def test_scripts_are_lua_or_python_files(write_files, runtime_factory):
 
 def test_python_scripts_get_the_same_api_functions_as_lua(write_files, runtime_factory):
     """Every public ScriptAPI method is a global of a Python script module, as it is of Lua."""
-    from nauscat.render.scripts import ScriptAPI, api_functions
+    from nauscat.render.scripting.scripts import ScriptAPI, api_functions
 
     project, rt = make(write_files, runtime_factory, pass_scripts='<preScript file="s.py" script="setup" />')
     module = next(iter(rt._script_host.modules.values()))

@@ -108,7 +108,7 @@ def test_hillaire_ground_past_the_volume_is_marched():
     than AP_RANGE here) gets the rest of its path marched: it matches the ground marched per
     pixel all the way (before the fix, up to 6x too dark)."""
     from nauscat.project.loader import load
-    from nauscat.render.runtime import Runtime
+    from nauscat.render.execution.runtime import Runtime
 
     p = point("hillaire", altitude=0.2, sun=60.0)
     camera = stability.camera_for(p)

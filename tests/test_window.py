@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from nauscat.render.window import orbit, raise_sun
+from nauscat.render.gl.window import orbit, raise_sun
 from tests.conftest import REPO
 
 DEMO = str(REPO / "projects" / "demo" / "earth.xml")

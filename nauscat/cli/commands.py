@@ -76,7 +76,7 @@ def cmd_render(args) -> int:
     from ..files import write_png
     from ..images import to_display
     from ..progress import Progress
-    from ..render.runtime import Runtime
+    from ..render.execution.runtime import Runtime
 
     if not args.output and not args.window:
         raise NauscatError("render needs -o OUT.png (or --window to look at it)")
@@ -195,7 +195,7 @@ def cmd_stability(args) -> int:
 
 
 def cmd_info(args) -> int:
-    from ..render.context import create_standalone, egl_devices
+    from ..render.gl.context import create_standalone, egl_devices
 
     ctx = create_standalone()
     info = ctx.info
@@ -214,7 +214,7 @@ def cmd_info(args) -> int:
 
 def cmd_capture(args) -> int:
     from ..captures import save
-    from ..render.capture import capture
+    from ..render.execution.capture import capture
 
     project = _load(args.project, args)
     cap = capture(project, size=args.size, frames=args.frames, pipeline=args.pipeline,

@@ -147,7 +147,7 @@ def resolve(source, size=None, frames: int = 1, ctx=None, camera_overrides=None,
     if pipeline is not None and pipeline not in [p.name for p in project.pipelines]:
         raise NauscatError(f"{label}: no pipeline '{pipeline}'; pipelines: "
                            f"{', '.join(p.name for p in project.pipelines)}")
-    from ..render.capture import capture  # GL only when a project must be rendered
+    from ..render.execution.capture import capture  # GL only when a project must be rendered
 
     return capture(project, size=size, frames=frames, pipeline=pipeline, ctx=ctx,
                    camera_overrides=camera_overrides, allow_scripts=allow_scripts), label, project

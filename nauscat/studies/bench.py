@@ -199,7 +199,7 @@ def _region_errors(port, region, refs: dict, mask, exposure, representable) -> d
 def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int) -> dict:
     """Render and time one configuration in this process (its own EGL context), measure its errors."""
     from ..project.loader import load
-    from ..render.runtime import Runtime
+    from ..render.execution.runtime import Runtime
     from .reference import exposure_of
 
     project = load(config.project, defines=config.defines())
@@ -415,7 +415,7 @@ def machine() -> dict:
             "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "lp_num_threads_parent": os.environ.get("LP_NUM_THREADS"),
             "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None}
     try:
-        from ..render.context import create_standalone
+        from ..render.gl.context import create_standalone
 
         ctx = create_standalone()
         info["gl_renderer"], info["gl_version"] = ctx.info["GL_RENDERER"], ctx.info["GL_VERSION"]

@@ -113,7 +113,7 @@ def _render(p: Point, camera: dict, force: str | None = None, single: bool = Fal
     """Render a point; `force` = "inside" or "outside" picks that side's shaders whatever the camera
     (O'Neil's ports); `single`: a LUT port with single scattering only."""
     from ..project.loader import load
-    from ..render.runtime import Runtime
+    from ..render.execution.runtime import Runtime
 
     project = load(str(projects_folder(p.projects or None) / "earth-from-space" / PORTS[p.port]),
                    defines=defines_for(p, single))

@@ -8,7 +8,7 @@ from __future__ import annotations
 import ctypes
 from dataclasses import dataclass, field
 
-from ..errors import GLError
+from ...errors import GLError
 from .glext import gl_function
 
 GL_UNIFORM = 0x92E1

@@ -6,8 +6,8 @@ import os
 import re
 from dataclasses import dataclass, field
 
-from ..errors import Diagnostic, LoadError, Location, ShaderError
-from ..files import Access
+from ...errors import Diagnostic, LoadError, Location, ShaderError
+from ...files import Access
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]')
 _VERSION = re.compile(r"^\s*#\s*version\b")

@@ -4,8 +4,8 @@ materials and the textures they name live here, never in the loaded project (nau
 material and injection maps)."""
 from __future__ import annotations
 
-from ..errors import Location
-from ..project import model as m
+from ...errors import Location
+from ...project import model as m
 
 
 class Materials:

@@ -23,13 +23,13 @@ import struct
 
 import numpy as np
 
-from ..errors import LoadError, Location, NauscatError, ShaderError
-from ..project import model as m
-from ..project.registry import ELEMENT_SIZES
+from ...errors import LoadError, Location, NauscatError, ShaderError
+from ...project import model as m
+from ...project.registry import ELEMENT_SIZES
 from .blocks import Blocks
 from .formats import NUMPY_DTYPES
-from .glquery import GL_MAX_ATOMIC_COUNTER_BUFFER_BINDINGS, GL_MAX_IMAGE_UNITS, GLQuery
-from .uniforms import bind_program
+from ..gl.glquery import GL_MAX_ATOMIC_COUNTER_BUFFER_BINDINGS, GL_MAX_IMAGE_UNITS, GLQuery
+from ..execution.uniforms import bind_program
 
 ACCESS_GL = {"READ_ONLY": 0x88B8, "WRITE_ONLY": 0x88B9, "READ_WRITE": 0x88BA}
 FORMAT_GL = {"R8": 0x8229, "R16": 0x822A, "R16F": 0x822D, "R32F": 0x822E, "R8I": 0x8231, "R8UI": 0x8232,
@@ -357,7 +357,7 @@ class GPUData:
         p = run.pass_
         material, prog, bindings, textures, extra = self.job(run)
         dc = rt.dc
-        from .runtime import _IDENTITY_MATRICES
+        from ..execution.runtime import _IDENTITY_MATRICES
 
         dc.pass_, dc.pass_values, dc.material = p, run.values, material
         dc.viewport = rt.viewport_values(None)
@@ -402,7 +402,7 @@ class GPUData:
     def group_counts(self, run) -> tuple[int, int, int]:
         """DIM_X, DIM_Y, DIM_Z of the pass (its runtime copy): read from their buffers first where the
         pass names one (bufferX= offsetX=), as Nau3D's PassCompute::prepare does."""
-        from ..passes.compute import DIM_ATTRS
+        from ...passes.compute import DIM_ATTRS
 
         p, values = run.pass_, run.values
         for attr, source in zip(DIM_ATTRS, p.dim_buffers):
@@ -477,7 +477,7 @@ class GPUData:
 
     # ------------------------------------------------------------------ saving (scripts)
     def save_texture(self, qname: str, folder: str) -> str:
-        from ..files import write_png
+        from ...files import write_png
 
         arr = self.read_texture(qname)
         if arr.dtype != np.uint8:
@@ -491,7 +491,7 @@ class GPUData:
 
     def save_buffer(self, qname: str, folder: str) -> str:
         """The buffer as text, one element of its structure per line; raw bytes (.nbb) without one."""
-        from ..files import atomic_write, write_text
+        from ...files import atomic_write, write_text
 
         data = self.read_bytes(qname)
         bdef = self.rt.project.buffer(qname)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import os
 import time
 
-from ..captures import FORMAT, Capture, PassCapture, file_hash, pass_tolerances, short_name
-from ..project import model as m
-from ..project.plan import OUTPUT
+from ...captures import FORMAT, Capture, PassCapture, file_hash, pass_tolerances, short_name
+from ...project import model as m
+from ...project.plan import OUTPUT
 
 
 def capture(project: m.Project, size=None, frames: int = 1, pipeline: str | None = None, ctx=None,

@@ -22,8 +22,8 @@ import os
 import stat
 from typing import Callable
 
-from ..errors import NauscatError
-from ..files import Access
+from ...errors import NauscatError
+from ...files import Access
 
 MAX_WRITE_BYTES = 64 << 20  # bytes all scripts of a run may write (Nau3D's logs are kilobytes)
 MAX_READ_BYTES = 16 << 20  # the largest file a script may open for reading

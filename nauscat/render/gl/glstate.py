@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import moderngl
 
-from ..project import model as m
+from ...project import model as m
 from .glext import GLExtras
 
 # one table for every comparison in nauscat: Nau3D's pass/state spelling and its sampler spelling

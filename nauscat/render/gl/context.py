@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 
-from ..errors import GLError
+from ...errors import GLError
 
 EGL_ADVICE = (
     "nauscat renders headless through EGL. On Debian/Ubuntu install the Mesa EGL driver: "

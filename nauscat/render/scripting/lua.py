@@ -33,8 +33,8 @@ import re
 import time
 from typing import Callable
 
-from ..errors import Location, NauscatError, display_path
-from ..project import model as m
+from ...errors import Location, NauscatError, display_path
+from ...project import model as m
 
 MAX_MEMORY = 64 << 20  # bytes for the whole Lua state: Nau3D's scripts use kilobytes
 MAX_SECONDS = 10.0  # CPU seconds per call of a script (or per file's top level)

@@ -10,9 +10,9 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from ..errors import ShaderError
-from ..project import model as m
-from .textures import check_samplers
+from ...errors import ShaderError
+from ...project import model as m
+from ..resources.textures import check_samplers
 from .transforms import normal_matrix
 from .uniforms import Binding, bind_program
 

@@ -2,11 +2,11 @@
 passes use are checked against the GL implementation's limits and against NAUSCAT_MAX_MEMORY."""
 from __future__ import annotations
 
-from ..errors import LoadError
-from ..limits import MAX_SIDE, memory_limit
-from ..project import model as m
-from ..project.plan import Plan
-from .formats import colour_format
+from ...errors import LoadError
+from ...limits import MAX_SIDE, memory_limit
+from ...project import model as m
+from ...project.plan import Plan
+from ..resources.formats import colour_format
 
 BYTES = {"f1": 1, "u1": 1, "i1": 1, "f2": 2, "nu2": 2, "u2": 2, "i2": 2, "f4": 4, "u4": 4, "i4": 4}
 

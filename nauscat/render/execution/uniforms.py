@@ -10,9 +10,9 @@ from typing import Any, Callable
 import moderngl
 import numpy as np
 
-from ..errors import Diagnostic, ShaderError
-from ..project import model as m
-from ..project.registry import GLSL_TYPES
+from ...errors import Diagnostic, ShaderError
+from ...project import model as m
+from ...project.registry import GLSL_TYPES
 from .transforms import CameraMatrices
 
 GL_TYPE_NAMES = {

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import NauscatError
-from ..project.plan import OUTPUT
-from .formats import NUMPY_DTYPES
-from .textures import read_layers
+from ...errors import NauscatError
+from ...project.plan import OUTPUT
+from ..resources.formats import NUMPY_DTYPES
+from ..resources.textures import read_layers
 
 
 def pass_targets(rt, p) -> list[str]:

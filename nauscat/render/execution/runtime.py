@@ -19,19 +19,19 @@ from typing import Any
 
 import numpy as np
 
-from ..passes import PassClass
-from ..project import classes
-from ..errors import Diagnostic, GLError, LoadError, Location, NauscatError
-from ..limits import MAX_SIDE, memory_limit, side_in_range
-from ..project import model as m
-from ..project.plan import OUTPUT, Plan, make_plan
+from ...passes import PassClass
+from ...project import classes
+from ...errors import Diagnostic, GLError, LoadError, Location, NauscatError
+from ...limits import MAX_SIDE, memory_limit, side_in_range
+from ...project import model as m
+from ...project.plan import OUTPUT, Plan, make_plan
 from . import draw as drawing
-from . import readback
+from ..gl import readback
 from .budget import check_budget
-from .glstate import StateCache, colour_mask, depth_clamp
-from . import textures
+from ..gl.glstate import StateCache, colour_mask, depth_clamp
+from ..resources import textures
 from .materials import Materials
-from .resources import Resources, Target
+from ..resources.store import Resources, Target
 from .transforms import CameraMatrices
 from .uniforms import DrawContext
 
@@ -118,11 +118,11 @@ class Runtime:
 
     def _make_context(self, backend: str):
         if backend == "egl":
-            from .context import create_standalone
+            from ..gl.context import create_standalone
 
             return create_standalone()
         if backend == "window":
-            from .context import Window
+            from ..gl.context import Window
 
             self.window = Window(self.size[0], self.size[1], f"nauscat - {self.project.name}")
             return self.window.ctx
@@ -133,7 +133,7 @@ class Runtime:
         self.materials = Materials(project)
         spent, limit = self._budget
         self.resources = Resources(self.ctx, project, self.materials, self.warn_once, self.size, limit, spent)
-        from .buffers import GPUData
+        from ..resources.buffers import GPUData
 
         self.gpu = GPUData(self)  # buffers, image textures, uniform blocks, compute, barriers
         self.resources.gpu_buffer = self.gpu.buffer  # what a scene's <buffers> geometry draws from
@@ -160,7 +160,7 @@ class Runtime:
         self.frame_time: float | None = None  # seconds per frame for TIMER and animation; None: the wall clock
         self.animator = None
         if project.animation is not None:
-            from .animation import Animator
+            from ..scripting.animation import Animator
 
             self.animator = Animator(self, project.animation)
         if m.project_scripts(project):  # every script file runs its top level now, before the first frame
@@ -284,7 +284,7 @@ class Runtime:
         if not p.scripts:
             self._execute(run)
             return
-        from .scripts import MAX_WHILE, ScriptError
+        from ..scripting.scripts import MAX_WHILE, ScriptError
 
         scripts = self._scripts()
         if "pre" in p.scripts:
@@ -315,7 +315,7 @@ class Runtime:
 
     def _scripts(self):
         if self._script_host is None:
-            from .scripts import Scripts
+            from ..scripting.scripts import Scripts
 
             self._script_host = Scripts(self)
         return self._script_host
@@ -535,7 +535,7 @@ class Runtime:
     def run_window(self, max_frames: int | None = None) -> None:
         """Render to the window until it is closed (or `max_frames` frames); dragging orbits the
         first pass camera, Up/Down move the sun."""
-        from .window import run_window
+        from ..gl.window import run_window
 
         run_window(self, max_frames)
 

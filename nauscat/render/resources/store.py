@@ -7,18 +7,18 @@ from typing import Callable
 import moderngl
 import numpy as np
 
-from ..errors import GLError, LoadError, Location, ShaderError
-from ..geometry import (Mesh, axis, box, grid, load_model, luminance, sphere, square, terrain_bytes, terrain_mesh,
+from ...errors import GLError, LoadError, Location, ShaderError
+from ...geometry import (Mesh, axis, box, grid, load_model, luminance, sphere, square, terrain_bytes, terrain_mesh,
                         unitize_meshes)
-from ..geometry.adjacency import with_adjacency
-from ..project import model as m
+from ...geometry.adjacency import with_adjacency
+from ...project import model as m
 from . import shaders as glsl
 from .glslpp import check_expansion
 from .formats import NUMPY_DTYPES, colour_format
 from . import textures
-from .glstate import COMPARE
-from .materials import Materials
-from .transforms import model_matrix
+from ..gl.glstate import COMPARE
+from ..execution.materials import Materials
+from ..execution.transforms import model_matrix
 
 STAGE_KEYWORDS = {"vs": "vertex_shader", "ps": "fragment_shader", "gs": "geometry_shader",
                   "tc": "tess_control_shader", "te": "tess_evaluation_shader"}
@@ -307,14 +307,14 @@ class Resources:
     def quad_item(self) -> SceneItem:
         """The full-screen quad of quad passes (one mesh, so one VAO per program)."""
         if self._quad is None:
-            from ..passes.quad import quad_mesh
+            from ...passes.quad import quad_mesh
 
             self._quad = SceneItem(quad_mesh(), np.eye(4), "__Quad")
         return self._quad
 
     def frustum(self, camera: m.Camera) -> Mesh:
         """Every Nau3D camera is also a scene: its view frustum as lines (square aspect)."""
-        from .transforms import CameraMatrices
+        from ..execution.transforms import CameraMatrices
 
         mats = CameraMatrices(camera.values, 1.0)
         inv = np.linalg.inv(mats.projection_view)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-from ..errors import Location, ShaderError
+from ...errors import Location, ShaderError
 
 # tokens a stage may expand to: generous for real shaders (the scattering ports expand to < 20 000)
 MAX_TOKENS = 1_000_000

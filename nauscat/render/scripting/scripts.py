@@ -13,8 +13,8 @@ import types
 import traceback
 from typing import Any
 
-from ..errors import Location, NauscatError
-from ..project import model as m
+from ...errors import Location, NauscatError
+from ...project import model as m
 
 MAX_WHILE = 10000  # a RUN_WHILE test that never says False is a bug, not a long render
 

@@ -17,10 +17,10 @@ import warnings as pywarnings
 
 import numpy as np
 
-from ..errors import GLError, LoadError, Location
-from ..project import model as m
+from ...errors import GLError, LoadError, Location
+from ...project import model as m
 from .formats import NUMPY_DTYPES, colour_format
-from .glext import proc_address
+from ..gl.glext import proc_address
 
 NEUTRAL_RGBA = (255, 255, 255, 255)  # Nau3D draws a texture it cannot load with its default: white
 CUBE_FACES = ("filePosX", "fileNegX", "filePosY", "fileNegY", "filePosZ", "fileNegZ")
@@ -131,7 +131,7 @@ def cube_texture(res, tdef: m.TextureDef):
 def empty_texture(res, tdef: m.TextureDef):
     """WIDTH x HEIGHT in its INTERNAL_FORMAT: 2D, 3D when DEPTH > 1, an array when LAYERS > 1; zero or
     filled as CONTENT says over every texel (slices and layers included)."""
-    from .resources import random_content
+    from .store import random_content
 
     v = tdef.values
     comps, dtype = colour_format(v["INTERNAL_FORMAT"])

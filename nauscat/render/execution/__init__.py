@@ -1,0 +1,1 @@
+"""Execution: the runtime loop, pass sequencing, drawing, materials, uniforms, transforms, captures and the memory budget."""

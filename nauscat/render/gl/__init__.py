@@ -1,0 +1,1 @@
+"""GL services: the context, extensions, queries, state, readback and the window."""

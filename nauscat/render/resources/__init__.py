@@ -1,0 +1,1 @@
+"""GPU resources: textures, buffers, uniform blocks, shaders and their preprocessing."""

@@ -1,0 +1,1 @@
+"""Scripting: Lua and Python scripts over one API, and animation."""
