@@ -58,7 +58,7 @@ class Location:
 
     def __str__(self) -> str:
         line, col = self.line_col
-        path = display_path(self.path)
+        path = display_path(self.path).replace("\n", "\\n")
         return f"{path}:{line}:{col}" if line else path
 
     @staticmethod
@@ -96,7 +96,8 @@ class Diagnostic:
 
     def __str__(self) -> str:
         where = f"{self.location}: " if self.location else ""
-        text = f"{where}{self.severity}: {self.message}"
+        # a diagnostic is one line (a newline in a file name a message quotes cannot forge another)
+        text = f"{where}{self.severity}: {self.message.replace(chr(10), chr(92) + 'n')}"
         if self.context_line is not None:
             text += "\n    " + self.context_line.rstrip()
         return printable(text)

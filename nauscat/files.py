@@ -40,9 +40,11 @@ def _kind_of(mode: int) -> str:
     return "not a regular file"
 
 
-def read_regular(path: str, what: str, loc: Location | None = None, limit: int | None = None) -> bytes:
+def read_regular(path: str, what: str, loc: Location | None = None, limit: int | None = None,
+                 opened: Callable | None = None) -> bytes:
     """The bytes of the regular file `path`, at most `limit` (default: the limit for `what`). Never
-    blocks on a FIFO or a device: it is opened non-blocking and refused after fstat."""
+    blocks on a FIFO or a device: it is opened non-blocking and refused after fstat. `opened(fd, st,
+    path, what, location)` checks the opened file before its size is looked at (Access's rule)."""
     limit = LIMITS.get(what, 64 * MiB) if limit is None else limit
     where = loc or Location(path_override=path)
     try:
@@ -57,6 +59,8 @@ def read_regular(path: str, what: str, loc: Location | None = None, limit: int |
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             raise LoadError(f"{what} {path} is {_kind_of(st.st_mode)}, not a regular file: refused", where)
+        if opened is not None:
+            opened(fd, st, path, what, where)
         if st.st_size > limit:
             raise LoadError(f"{what} {path} is {st.st_size} bytes, over the {limit}-byte limit for a {what}", where)
         os.set_blocking(fd, True)
@@ -83,11 +87,23 @@ def is_regular(path: str) -> bool:
         return False
 
 
+def owned_by_user(folder: str) -> bool:
+    """Whether the folder belongs to the user running nauscat (the hard-link rule)."""
+    try:
+        return os.stat(folder).st_uid == os.geteuid()
+    except OSError:
+        return False
+
+
 @dataclass(frozen=True)
 class Access:
     """Where a project's files may come from: its folder `root`, plus the `allowed` folders the user
-    named with --allow-outside. `strict` makes a file outside them an error, not a warning; an
-    #include outside them is always an error."""
+    named with --allow-outside. A file outside them is an error for every kind of file, in every mode
+    (--lenient too), and is refused before it is opened, so no message tells its size or its contents.
+    Links are followed and the resolved file is checked: a symbolic link leading out is outside. A
+    file with several hard links is refused when the project's folder is not the user's own (a
+    hard link made by someone else can point at any file the user may read). `strict` is kept for the
+    callers that pass it; it no longer changes this rule."""
 
     root: str | None = None
     allowed: tuple[str, ...] = ()
@@ -100,27 +116,58 @@ class Access:
         """Inside the project's folder or an allowed one (links followed)."""
         if self.root is None:
             return True
-        real = os.path.realpath(path)
+        return self._within(os.path.realpath(path))
+
+    def _within(self, real: str) -> bool:
         return any(os.path.commonpath([folder, real]) == folder for folder in (self.root, *self.allowed))
 
     def outside_message(self, what: str, rel: str, path: str) -> str:
         from .project.loader.paths import ROOT_MARKER
 
-        return (f"{what} '{rel}' leads outside the project's folder {self.root} (to {os.path.realpath(path)}); pass "
-                f"--allow-outside FOLDER (Runtime/load: allow_outside=) or put a '{ROOT_MARKER}' file in a common "
-                "parent folder to allow it")
+        return (f"{what} '{escape_name(rel)}' leads outside the project's folder {escape_name(self.root)}; it is not "
+                f"read: pass --allow-outside FOLDER (Runtime/load: allow_outside=) or put a '{ROOT_MARKER}' file in a "
+                "common parent folder to allow it")
+
+    def check(self, path: str, what: str, loc: Location | None = None, rel: str | None = None) -> None:
+        """Refuse a path outside the project's folder (and the allowed ones), before it is opened."""
+        if not self.inside(path):
+            raise LoadError(self.outside_message(what, rel or path, path), loc)
 
     def read(self, path: str, what: str, loc: Location | None = None, *, rel: str | None = None,
              must_be_inside: bool = False, limit: int | None = None) -> bytes:
-        """Read a file the project names. Outside the project's folder it is an error when
-        `must_be_inside` (#include) or with --strict; otherwise the caller has already warned."""
-        if (must_be_inside or self.strict) and not self.inside(path):
-            raise LoadError(self.outside_message(what, rel or path, path), loc)
-        return read_regular(path, what, loc, limit)
+        """Read a file the project names: refused when outside the project's folder (checked on the
+        resolved path before opening, and on the opened file itself after)."""
+        self.check(path, what, loc, rel)
+        return read_regular(path, what, loc, limit, opened=self._opened if self.root is not None else None)
+
+    def _opened(self, fd: int, st: os.stat_result, path: str, what: str, where: Location) -> None:
+        """The checks on the opened file: where it really is (a link swapped in after the check is
+        caught here), and the hard-link rule."""
+        real = _fd_path(fd)
+        if real is not None and not self._within(real):
+            raise LoadError(self.outside_message(what, path, path), where)
+        if st.st_nlink > 1 and not owned_by_user(self.root):
+            raise LoadError(f"{what} {escape_name(path)} has {st.st_nlink} hard links and the project's folder "
+                            f"{escape_name(self.root)} is not yours: a hard link may lead to a file outside the folder, "
+                            "so it is not read (copy the file, or pass --allow-outside for the folder)", where)
 
     def quotable(self, path: str) -> bool:
-        """Whether a message may quote this file's lines (only files inside the project may)."""
+        """Whether a message may quote this file's lines (only files the project may read)."""
         return self.inside(path)
+
+
+def _fd_path(fd: int) -> str | None:
+    try:
+        real = os.readlink(f"/proc/self/fd/{fd}")
+    except OSError:
+        return None
+    return real if real.startswith("/") else None
+
+
+def escape_name(name) -> str:
+    """A file name as a message shows it: a newline escaped (the other control characters are escaped
+    in every message, nauscat.errors.printable)."""
+    return str(name).replace("\n", "\\n")
 
 
 # ------------------------------------------------------------------------------------------- out

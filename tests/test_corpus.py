@@ -89,7 +89,8 @@ def lenient_results():
     results = {}
     for path in corpus_files((".xml",)):
         try:
-            results[path] = nauscat.load(str(path), lenient=True)
+            # the corpus's models live beside it, in ../models (Nau3D's layout): allowed, as a user would
+            results[path] = nauscat.load(str(path), lenient=True, allow_outside=[str(MODELS)] if MODELS else ())
         except LoadError as exc:
             results[path] = exc
     return results
@@ -173,8 +174,10 @@ def test_known_projects_load_leniently():
     assert [p.name for p in simple.pipeline.passes] == ["pass1"]
     assert simple.cameras["MainCamera"]["FAR"] == 100.0
     # the model lives beside the corpus, in ../models (Nau3D's layout): outside the project's folder,
-    # which without --allow-outside is a warning located at the <file> tag ...
-    outside = [w for w in simple.warnings if "leads outside the project's folder" in w.message]
+    # which without --allow-outside is an error located at the <file> tag, --lenient too ...
+    with pytest.raises(LoadError) as info:
+        nauscat.load(str(CORPUS / "simple" / "simple.xml"), lenient=True)
+    outside = [d for d in info.value.errors if "leads outside the project's folder" in d.message]
     assert len(outside) == 1 and "al.obj" in outside[0].message
     line = outside[0].location.line_col[0]
     assert "al.obj" in (CORPUS / "simple" / "simple.xml").read_text().splitlines()[line - 1]

@@ -50,12 +50,13 @@ def test_paths_leading_outside_the_project_folder(write_files, tmp_path):
             </materialLib>""",
         "proj/q.vert": "#version 330\nin vec4 position; void main() { gl_Position = position; }\n"})
     path = str(root / "proj" / "p.xml")
-    project = nauscat.load(path)  # a warning by default...
-    (warning,) = [w for w in project.warnings if "outside the project's folder" in w.message]
     line3 = (root / "proj" / "lib.mlib").read_text().splitlines()[2]
-    assert str(warning.location).endswith(f"lib.mlib:3:{line3.index('ps=') + 1}")
-    assert "secret.frag" in warning.message
-    with pytest.raises(nauscat.LoadError, match="outside the project's folder"):  # ...an error with --strict
-        nauscat.load(path, strict=True)
+    for mode in ({}, {"lenient": True}, {"strict": True}):  # an error in every mode (issue 25)
+        with pytest.raises(nauscat.LoadError, match="outside the project's folder") as info:
+            nauscat.load(path, **mode)
+        (error,) = [d for d in info.value.errors if "outside the project's folder" in d.message]
+        assert str(error.location).endswith(f"lib.mlib:3:{line3.index('ps=') + 1}")
+        assert "secret.frag" in error.message
+    assert nauscat.load(path, allow_outside=[str(outside)]).warnings == []
     (tmp_path / ".nauscat-root").write_text("")  # a marker makes the whole tree one project
     assert not [w for w in nauscat.load(path).warnings if "outside" in w.message]

@@ -71,19 +71,22 @@ def test_includes_outside_the_project_are_errors_that_disclose_nothing(write_fil
     assert not out.exists() and not (tmp_path / "cap").exists()
 
 
-def test_a_shader_outside_the_project_is_never_quoted(write_files, tmp_path):
-    """Allowed by the user, an outside shader with a compile error is located but not quoted."""
+def test_a_shader_outside_the_project_is_never_read(write_files, tmp_path):
+    """An outside shader is an error before it is opened: neither its text nor its size is shown;
+    allowed by the user (--allow-outside), it is read and its compile error quoted like any."""
     outside = tmp_path / "elsewhere"
     outside.mkdir()
     (outside / "bad.frag").write_text(f"#version 330\nout vec4 c;\nvoid main() {{ c = {SECRET}; }}\n")
     project = quad_project(write_files, FS)
     lib = project.parent / "lib.mlib"
     lib.write_text(lib.read_text().replace('ps="f.frag"', f'ps="{outside / "bad.frag"}"'))
-    r = cli("render", project, "-o", tmp_path / "o.png")  # outside: a warning, then the compile fails
-    assert_clean_refusal(r)
-    assert "bad.frag:3" in r.stderr and SECRET not in r.stderr and "not shown" in r.stderr
+    for mode in ([], ["--lenient"], ["--strict"]):
+        r = cli("render", project, "-o", tmp_path / "o.png", *mode)
+        assert_clean_refusal(r)
+        assert "lib.mlib:3:" in r.stderr and "leads outside the project's folder" in r.stderr
+        assert SECRET not in r.stderr and "bytes" not in r.stderr and "bad.frag:3" not in r.stderr
     r = cli("render", project, "-o", tmp_path / "o.png", "--allow-outside", outside)
-    assert SECRET in r.stderr  # the user allowed that folder: now the driver's message is shown
+    assert "bad.frag:3" in r.stderr and SECRET in r.stderr  # the user allowed that folder: read like any
 
 
 # ------------------------------------------------------------------------------- 2. consent

@@ -280,15 +280,10 @@ class Context:
         return path
 
     def check_inside(self, path: str, rel: str, node: Node, attr: str, what: str) -> None:
-        """A file outside the project's folder (and the --allow-outside ones) is reported: a warning,
-        an error with --strict; its contents never appear in a message."""
-        if self.access.inside(path):
-            return
-        message = self.access.outside_message(what, rel, path)
-        if self.strict:
-            self.err(message, node.attr_loc(attr))
-        else:
-            self.warn(message, node.attr_loc(attr))
+        """A file outside the project's folder (and the --allow-outside ones) is an error in every mode,
+        --lenient too (never demoted); it is not opened, so neither its size nor its contents appear."""
+        if not self.access.inside(path):
+            self.err(self.access.outside_message(what, rel, path), node.attr_loc(attr))
 
     def read_root(self, path: str, what: str = "project file") -> Node | None:
         from ..xmlread import MAX_FILE_BYTES

@@ -157,10 +157,6 @@ class Resources:
         """A model file or an MTL it names: through the project's access rule, bounded by the
         memory that is left (its text becomes arrays about as large)."""
         access = self.project.access
-        if not access.inside(path):
-            if access.strict:
-                raise LoadError(access.outside_message(f"{what} file", path, path), loc)
-            self.warn(access.outside_message(f"{what} file", path, path), loc)
         left = None if self.memory_limit is None else max(0, self.memory_limit - self.spent)
         data = access.read(path, f"{what} file", loc, limit=left)
         self.files_read.append(path)

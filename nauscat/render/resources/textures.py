@@ -82,12 +82,8 @@ def image_texture(res, tdef: m.TextureDef):
     if tdef.fallback:
         reason = _fallback_reason(path)
         if reason is None and tdef.fallback == "model":
-            access = res.project.access
-            if not access.inside(path):  # a model's texture follows the project-folder rule like the model
-                message = access.outside_message("texture image", path, path)
-                if access.strict:
-                    raise LoadError(message, tdef.loc)
-                res.warn(message, tdef.loc)
+            # a model's texture follows the project-folder rule like the model: outside is an error
+            res.project.access.check(path, "texture image", tdef.loc)
             try:
                 data = decode_image(res, path, "texture image", tdef.loc)
             except LoadError as exc:
