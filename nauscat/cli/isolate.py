@@ -4,7 +4,11 @@ The GL driver can spend minutes in one draw call, in C, where Python cannot see 
 only waits can. On Ctrl-C the parent lets the child stop by itself for a moment, then kills it; on
 `--timeout` it kills it with a message; a child killed by a signal (a crash in the driver) is reported
 as such. Either way the child's temporary files (named after its pid, see nauscat.files) are removed,
-so what was there before stays and nothing half-written is left. No GL context exists before the fork."""
+so what was there before stays and nothing half-written is left. No GL context exists before the fork.
+
+The child ends with the parent however the parent ends: SIGTERM or SIGHUP to the parent kills the
+child and cleans up as Ctrl-C does (exit 143 or 129), and a parent killed outright (SIGKILL) takes the
+child with it (nauscat.lifetime: the kernel's parent-death signal)."""
 from __future__ import annotations
 
 import glob
@@ -18,14 +22,20 @@ POLL = 0.02
 
 
 def run_watched(work, args) -> int:
-    from . import EXIT_GL, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_TIMEOUT, say
+    from . import EXIT_INTERNAL, say
 
     sys.stdout.flush()
     sys.stderr.flush()
+    parent = os.getpid()
     pid = os.fork()
     if pid == 0:  # the child: do the work, hand back its exit code
         code = EXIT_INTERNAL
         try:
+            from ..lifetime import end_with_parent
+
+            end_with_parent(parent)
+            for sig in (signal.SIGTERM, signal.SIGHUP):
+                signal.signal(sig, signal.SIG_DFL)
             code = work()
         finally:
             try:
@@ -35,6 +45,32 @@ def run_watched(work, args) -> int:
                 os._exit(code if isinstance(code, int) else EXIT_INTERNAL)
     timeout = getattr(args, "timeout", None)
     start = time.monotonic()
+    previous = {sig: signal.signal(sig, _terminated) for sig in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        return _wait(pid, args, timeout, start)
+    except _Terminated as ended:
+        _kill(pid)
+        _clean(pid, args)
+        say(f"terminated by signal {ended.sig} ({signal.Signals(ended.sig).name}); nothing was written", err=True)
+        return 128 + ended.sig
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+class _Terminated(BaseException):
+    def __init__(self, sig: int):
+        super().__init__(sig)
+        self.sig = sig
+
+
+def _terminated(sig, _frame):
+    raise _Terminated(sig)
+
+
+def _wait(pid: int, args, timeout, start) -> int:
+    from . import EXIT_GL, EXIT_INTERRUPTED, EXIT_TIMEOUT, say
+
     try:
         while True:
             done, status = os.waitpid(pid, os.WNOHANG)

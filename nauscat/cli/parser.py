@@ -145,9 +145,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     v = command("validate", "load and check a project without OpenGL")
     _project(v)
+    v.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
 
     p = command("plan", "print which passes run, what each reads and writes, and what is skipped and why")
     _project(p)
+    p.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
 
     c = command("capture", "render and save every pass's outputs (.npy + PNG + manifest.json)")
     _project(c)

@@ -315,7 +315,7 @@ def run_sweep(configs: list[Config], frames: int, warmup: int, workers: int | No
         workers = workers or max(1, min(len(jobs), os.cpu_count() or 1))
         threads = max(1, (os.cpu_count() or 1) // workers)
         with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                    initializer=worker_init, initargs=(threads,)) as pool:
+                                    initializer=worker_init, initargs=(threads, os.getpid())) as pool:
             futures = {pool.submit(run_config, c, r, frames, warmup): i for i, (c, r) in enumerate(jobs)}
             for fut in cf.as_completed(futures):
                 results[futures[fut]] = fut.result()

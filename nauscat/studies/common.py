@@ -54,7 +54,11 @@ def erode(mask: np.ndarray, pixels: int) -> np.ndarray:
     return _erode(mask, pixels)
 
 
-def worker_init(threads: int) -> None:
+def worker_init(threads: int, parent: int | None = None) -> None:
     """Process-pool workers share the cores: give llvmpipe's rasteriser its share (and every
-    result records it)."""
+    result records it); they end with the process `parent` that made the pool, however it ends."""
+    from ..lifetime import end_with_parent
+
+    if parent is not None:
+        end_with_parent(parent)
     os.environ["LP_NUM_THREADS"] = str(threads)

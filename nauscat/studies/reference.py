@@ -302,7 +302,10 @@ class _Runner:
         else:
             n = workers if workers is not None else (os.cpu_count() or 1)
             if n > 1:
-                self.pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"))
+                from ..lifetime import pool_worker_init
+
+                self.pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
+                                                   initializer=pool_worker_init, initargs=(os.getpid(),))
 
     def close(self):
         if self.pool is not None:

@@ -235,7 +235,7 @@ def run(quick: bool = False, workers: int | None = None, progress: bool = True, 
     bar = Progress(len(todo), "stability") if progress else None
     results: list[dict | None] = [None] * len(todo)
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                initializer=worker_init, initargs=(threads,)) as pool:
+                                initializer=worker_init, initargs=(threads, os.getpid())) as pool:
         futures = {pool.submit(run_point, p): i for i, (_, p) in enumerate(todo)}
         for fut in cf.as_completed(futures):
             i = futures[fut]
