@@ -58,3 +58,36 @@ def runtime_factory(gl_ctx):
     for rt in made:
         rt.release()
     assert gl_ctx.error == "GL_NO_ERROR"
+
+
+# --- layers of the suite -------------------------------------------------------------------------
+# `gl`: the test makes an OpenGL context in this process (added here to every test that asks for the
+# shared context); `corpus`: it reads ../shared (Nau3D's projects and models), skipped with the reason
+# when that folder is absent; `slow`: among the slowest (measured; `pytest -m "not slow"` is the fast
+# layer). The README's test command runs them all.
+SHARED = REPO.parent / "shared"
+CORPUS = SHARED / "nau3d-projects"
+MODELS = SHARED / "models"
+NO_SHARED = f"needs ../shared (Nau3D's example projects and models, beside the clone): {SHARED} is not there"
+
+# node ids (or their prefixes) of the slowest tests, from `pytest --durations=60` on two cores
+SLOW = (
+)
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "gl: makes an OpenGL context in the test process")
+    config.addinivalue_line("markers", "corpus: reads ../shared (Nau3D's example projects); skipped without it")
+    config.addinivalue_line("markers", "slow: among the slowest tests; `-m 'not slow'` is the fast layer")
+
+
+def pytest_collection_modifyitems(config, items):
+    skip_corpus = pytest.mark.skip(reason=NO_SHARED)
+    for item in items:
+        if {"gl_ctx", "runtime_factory"} & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.gl)
+        if item.get_closest_marker("corpus") and not (CORPUS.is_dir() and MODELS.is_dir()):
+            item.add_marker(skip_corpus)
+        if any(item.nodeid == s or item.nodeid.startswith(s + "[") or item.nodeid.startswith(s + "::")
+               for s in SLOW):
+            item.add_marker(pytest.mark.slow)

@@ -26,9 +26,9 @@ def _corpus() -> Path | None:
 
 CORPUS = _corpus()
 MODELS = CORPUS.parent / "models" if CORPUS else None  # Nau3D's models/, beside the projects as in its repository
-pytestmark = pytest.mark.skipif(CORPUS is None, reason="the Nau3D corpus is not available: expected "
+pytestmark = [pytest.mark.corpus, pytest.mark.skipif(CORPUS is None, reason="the Nau3D corpus is not available: expected "
                                                        "../shared/nau3d-projects next to the repository, or a "
-                                                       "folder named by $NAUSCAT_CORPUS")
+                                                       "folder named by $NAUSCAT_CORPUS")]
 
 # Counts observed when these tests were written; raise them as nauscat learns more, never lower them.
 MIN_PROJECTS = 95

@@ -18,7 +18,7 @@ import nauscat
 
 CORPUS = Path(os.environ.get("NAUSCAT_CORPUS", Path(__file__).resolve().parents[1].parent / "shared" / "nau3d-projects"))
 MODELS = CORPUS.parent / "models"
-pytestmark = pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the Nau3D corpus is not at {CORPUS}")
+pytestmark = [pytest.mark.corpus, pytest.mark.skipif(not CORPUS.is_dir(), reason=f"the Nau3D corpus is not at {CORPUS}")]
 
 
 def source_texels() -> np.ndarray:

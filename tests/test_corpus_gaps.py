@@ -17,7 +17,7 @@ from nauscat.render.scripting.scripts import ScriptError
 
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"
 MODELS = CORPUS.parent / "models"
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason="the Nau3D corpus (shared/nau3d-projects) is not here")
+needs_corpus = pytest.mark.corpus  # skipped, with the reason, without ../shared (conftest)
 
 
 # ----------------------------------------------------------------------------- 1, 6: link errors located

@@ -16,8 +16,8 @@ from nauscat.project.xmlread import read_file
 
 CORPUS = Path(os.environ.get("NAUSCAT_CORPUS", Path(__file__).resolve().parents[1].parent / "shared" / "nau3d-projects"))
 MODELS = CORPUS.parent / "models"  # Nau3D's models/, where the projects' ../../models/... lead
-pytestmark = pytest.mark.skipif(not (CORPUS.is_dir() and MODELS.is_dir()),
-                                reason=f"the Nau3D corpus is not at {CORPUS} (with its models at {MODELS})")
+pytestmark = [pytest.mark.corpus, pytest.mark.skipif(not (CORPUS.is_dir() and MODELS.is_dir()),
+                                reason=f"the Nau3D corpus is not at {CORPUS} (with its models at {MODELS})")]
 
 
 def load_in_place(rel: str):

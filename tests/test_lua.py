@@ -325,7 +325,7 @@ def test_one_lua_state_with_names_unique_across_files(write_files, runtime_facto
 # ----------------------------------------------------------------------------- Nau3D's own projects
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"
 MODELS = CORPUS.parent / "models"
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason="the Nau3D corpus (shared/nau3d-projects) is not here")
+needs_corpus = pytest.mark.corpus  # skipped, with the reason, without ../shared (conftest)
 
 
 def corpus_copy(tmp_path: Path, folder: str, edits: dict[str, list[tuple[str, str]]] | None = None) -> Path:

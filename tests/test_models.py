@@ -20,8 +20,7 @@ CORPUS = Path(os.environ.get("NAUSCAT_CORPUS", Path(__file__).resolve().parents[
                              "nau3d-projects"))
 MODELS = CORPUS.parent / "models"
 SHARED = CORPUS.parent
-needs_corpus = pytest.mark.skipif(not (CORPUS.is_dir() and MODELS.is_dir()),
-                                  reason=f"the Nau3D corpus is not at {CORPUS} (with its models at {MODELS})")
+needs_corpus = pytest.mark.corpus  # skipped, with the reason, without ../shared (conftest)
 
 
 def read(path, what="model"):

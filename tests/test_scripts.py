@@ -286,6 +286,7 @@ ADJACENCY_XML = """
 """
 
 
+@pytest.mark.corpus
 def test_the_corpus_contour_shader_draws_a_spheres_silhouette(write_files, runtime_factory):
     """Nau3D's `geometry with adjacency` material (its own lineAdj.geom, read in place; the project
     itself draws sponza.nbo, which the corpus lacks) on a sphere with USE_ADJACENCY: a red line where
@@ -378,7 +379,7 @@ def test_animation_nauscat_does_not_run_is_refused_located(write_files, edit, me
 
 # ----------------------------------------------------------------------------- Nau3D's own projects
 MODELS = CORPUS.parent / "models"
-needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason="the Nau3D corpus (shared/nau3d-projects) is not here")
+needs_corpus = pytest.mark.corpus  # skipped, with the reason, without ../shared (conftest)
 
 
 def corpus_copy(tmp_path: Path, folder: str, edits: dict[str, list[tuple[str, str]]] | None = None) -> Path:
