@@ -30,7 +30,8 @@ def _rgb(arr: np.ndarray) -> np.ndarray:
 
 
 def to_display(arr: np.ndarray, depth: bool = False, keep_alpha: bool = False) -> np.ndarray:
-    """An 8-bit picture of any output: RGB, or RGBA for an 8-bit RGBA output with `keep_alpha`.
+    """An 8-bit picture of any output: RGB, or RGBA for an RGBA output with `keep_alpha` (a float
+    alpha clipped to [0, 1]; colours above 1 are mapped, alpha never is).
     Floats within [0, 1] are shown as they are, larger ones through x / (1 + x); NaN is magenta and
     Inf cyan; depth is stretched to its range. A layered attachment (LAYERS, H, W, C) shows its layers
     side by side, layer 0 on the left."""
@@ -52,6 +53,9 @@ def to_display(arr: np.ndarray, depth: bool = False, keep_alpha: bool = False) -
     bad_inf = np.isinf(values).any(axis=2)
     out[bad_inf] = INF_COLOUR
     out[bad_nan] = NAN_COLOUR
+    if keep_alpha and arr.shape[2] == 4 and not depth:  # alpha as stored, clipped to [0, 1]
+        alpha = (np.clip(np.nan_to_num(values[..., 3]), 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+        out = np.concatenate([out, alpha[..., None]], axis=2)
     return out
 
 

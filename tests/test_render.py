@@ -415,9 +415,38 @@ def test_output_png_is_top_row_first(write_files, tmp_path):
     out = tmp_path / "out.png"
     assert main(["render", str(root / "p.xml"), "-o", str(out), "--size", "20x10"]) == 0
     img = np.asarray(Image.open(out))
-    assert img.shape == (10, 20, 4)
-    assert tuple(img[0, 0]) == (255, 0, 0, 255) and tuple(img[-1, 0]) == (0, 0, 255, 255)
+    assert img.shape == (10, 20, 3)  # what a window shows: opaque RGB
+    assert tuple(img[0, 0]) == (255, 0, 0) and tuple(img[-1, 0]) == (0, 0, 255)
     assert not list(tmp_path.glob(".nauscat-*")), "no temporary file left behind"
+
+
+def test_output_png_is_opaque_unless_alpha_is_asked_for(write_files, tmp_path):
+    """A framebuffer whose alpha is 0 (a clear colour with alpha 0, a shader writing a = 0) shows its
+    RGB in a window: the default PNG is that RGB, opaque; --alpha keeps the 0; a float RGBA target
+    written with --target keeps its alpha (here uv.y, row 0 = 15.5/16)."""
+    from PIL import Image
+
+    from nauscat.cli import main
+
+    fs = "#version 330\nin vec2 uv;\nout vec4 c;\nvoid main() { c = vec4(0.0, 1.0, 0.0, 0.0); }\n"
+    xml = FLOAT_PROJECT.replace("""      <pass class="quad" name="show">
+        <texture name="values" fromLibrary="F" />
+      </pass>
+""", "").replace('<renderTarget name="hdr" fromLibrary="F" />\n', "")
+    root = write_files({"p.xml": xml, "f.mlib": FLOAT_MLIB.replace(
+        '<valueof uniform="scale" type="RENDERER" component="scale" />', ""), "q.vert": QUAD_VS,
+        "produce.frag": fs, "t.frag": PRODUCE_FS.replace("uv.x * scale", "0.5")})
+    (root / "t.mlib").write_text(FLOAT_MLIB.replace('<valueof uniform="scale" type="RENDERER" component="scale" />',
+                                                    "").replace("produce.frag", "t.frag"))
+    (root / "t.xml").write_text(FLOAT_PROJECT.replace("f.mlib", "t.mlib"))
+    plain, kept, target = tmp_path / "a.png", tmp_path / "b.png", tmp_path / "c.png"
+    assert main(["render", str(root / "p.xml"), "-o", str(plain), "--size", "8x4"]) == 0
+    assert main(["render", str(root / "p.xml"), "-o", str(kept), "--size", "8x4", "--alpha"]) == 0
+    assert main(["render", str(root / "t.xml"), "-o", str(target), "--target", "values"]) == 0
+    a, b, c = (np.asarray(Image.open(p)) for p in (plain, kept, target))
+    assert a.shape == (4, 8, 3) and (a == (0, 255, 0)).all()
+    assert b.shape == (4, 8, 4) and (b == (0, 255, 0, 0)).all()
+    assert c.shape == (16, 32, 4) and c[0, 0, 3] == round(15.5 / 16 * 255) and c[-1, 0, 3] == round(0.5 / 16 * 255)
 
 
 def test_window_without_display_is_a_gl_error(write_files, monkeypatch, capsys):

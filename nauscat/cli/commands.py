@@ -125,8 +125,10 @@ def cmd_render(args) -> int:
             if args.size and keep and image.shape[1::-1] != tuple(args.size):
                 runtime.warn_once(f"--size {args.size[0]}x{args.size[1]} does not apply to '{args.target}': its "
                                   f"render target has a fixed SIZE of {image.shape[1]}x{image.shape[0]}", None)
+            # the default framebuffer as a window shows it (opaque RGB) unless --alpha; a target named
+            # with --target is written as it is, alpha included
             write_png(args.output, to_display(image, depth=bool(keep) and keep[0].endswith("Depth"),
-                                              keep_alpha=True))
+                                              keep_alpha=bool(keep) or args.alpha))
         _print_diagnostics(project.diagnostics + runtime.diagnostics)
         renderer = runtime.ctx.info["GL_RENDERER"]
         if args.output:

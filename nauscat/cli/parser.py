@@ -131,7 +131,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--frames", type=_positive, default=1, help="frames to render before reading (default 1)")
     r.add_argument("--window", action="store_true",
                    help="open a glfw window; drag to orbit the camera (with -o: close after --frames frames)")
-    r.add_argument("--target", help="write this render-target attachment instead of the output")
+    r.add_argument("--target", help="write this render-target attachment instead of the output (an RGBA target "
+                                    "keeps its alpha)")
+    r.add_argument("--alpha", action="store_true",
+                   help="keep the output's alpha in the PNG (default: opaque RGB, what a window shows)")
     r.add_argument("--frame-time", type=_seconds, metavar="SECONDS",
                    help="advance TIMER and animations by SECONDS a frame instead of the wall clock (repeatable runs)")
     r.add_argument("--save-folder", metavar="FOLDER",
