@@ -9,10 +9,12 @@ is ever written into the repository or into the corpus.
 - `copy`: the missing file is another file of the corpus under the missing name (Nau3D's other bench,
   models/bench.obj, for models/ntg-bench/bench.obj);
 - `ogre`: an Ogre XML mesh (.mesh.xml) written from a corpus OBJ;
-- `obj`: an OBJ written from a corpus OBJ, for a model in a format nauscat does not read (.nbo): the
-  copy's project file names the .obj instead of the .nbo.
+- `obj`: an OBJ written from a corpus OBJ, for a model in a format nauscat does not read: the copy's
+  project file names the .obj instead;
+- `nbo`: a Nau3D binary model (.nbo) written from a corpus OBJ by the layout of Nau3D's
+  CBOLoader::writeScene (one object, one material group per OBJ material, no textures).
 
-An `ogre` or `obj` stand-in is placed where the project's camera looks (its bounding sphere centred
+An `ogre`, `obj` or `nbo` stand-in is placed where the project's camera looks (its bounding sphere centred
 on the view axis at distance d, its radius 0.6·d·tan(FOV/2)), baked into its vertices: the scene and
 the camera of the project are left as they are."""
 from __future__ import annotations
@@ -35,8 +37,8 @@ MISSING_UPSTREAM: dict[str, list[tuple[str, tuple[str, str]]]] = {
     "ogreTests/ogreposetest2.xml": [("models/ogremodels/Box01.mesh.xml", ("ogre", "cube.obj"))],
     "ogreTests/ogreskeletontest.xml": [("models/ogremodels/fish.mesh.xml", ("ogre", "teapot.obj"))],
     "ogreTests/ogreskeletontest2.xml": [("models/ogremodels/ninja.mesh.xml", ("ogre", "al.obj"))],
-    "geometry with adjacency/geomAdj.xml": [("models/sponza/crytek-sponza/sponza.nbo", ("obj", "al.obj"))],
-    "voxels/voxelsLightInjection.xml": [("models/sponza/crytek-sponza/sponza.nbo", ("obj", "al.obj"))],
+    "geometry with adjacency/geomAdj.xml": [("models/sponza/crytek-sponza/sponza.nbo", ("nbo", "al.obj"))],
+    "voxels/voxelsLightInjection.xml": [("models/sponza/crytek-sponza/sponza.nbo", ("nbo", "al.obj"))],
 }
 
 
@@ -45,8 +47,8 @@ def describe(project: str) -> str:
     parts = []
     for missing, (kind, source) in MISSING_UPSTREAM[project]:
         how = {"copy": f"models/{source}", "ogre": f"models/{source} as an Ogre XML mesh, in the camera's view",
-               "obj": f"models/{source}, in the camera's view, named {Path(missing).with_suffix('.obj').name}: "
-                      "nauscat reads no .nbo"}[kind]
+               "obj": f"models/{source}, in the camera's view, named {Path(missing).with_suffix('.obj').name}",
+               "nbo": f"models/{source} written as an .nbo, in the camera's view"}[kind]
         parts.append(f"{missing} (stand-in: {how})")
     return "; ".join(parts)
 
@@ -72,6 +74,8 @@ def stand_in_copy(corpus: Path, project: str, tmp: Path) -> Path:
         meshes = placed_meshes(corpus.parent / "models" / source, camera_of(src))
         if kind == "ogre":
             target.write_text(ogre_xml(meshes))
+        elif kind == "nbo":
+            target.write_bytes(nbo_bytes(meshes))
         else:
             target.with_suffix(".obj").write_text(obj_text(meshes))
             text = copied.read_text(errors="replace")
@@ -126,6 +130,38 @@ def obj_text(meshes) -> str:
             lines.append("f " + " ".join(f"{base + i + 1}/{base + i + 1}/{base + i + 1}" for i in tri))
         base += len(a["position"])
     return "\n".join(lines) + "\n"
+
+
+def nbo_bytes(meshes) -> bytes:
+    """The meshes as one Nau3D binary model: a SimpleObject whose renderable has every mesh's vertices
+    and one material group per mesh (nau/src/nau/loader/cboLoader.cpp, writeScene's layout)."""
+    import struct
+
+    def string(text: str) -> bytes:
+        return struct.pack("<I", len(text.encode())) + text.encode() + b"\0"
+
+    materials = sorted({m.material for m in meshes})
+    out = struct.pack("<I", len(materials))
+    for name in materials:  # ambient, specular, diffuse, emission, shininess; eight texture slots
+        out += string(name) + struct.pack("<17f", 0.2, 0.2, 0.2, 1, 0, 0, 0, 1, 0.8, 0.8, 0.8, 1, 0, 0, 0, 1, 0)
+        out += string("<no texture>") * 8
+    pos = np.concatenate([m.attributes["position"][:, :3] for m in meshes])
+    out += string("OctreeUnified") + struct.pack("<I", 1) + string("SimpleObject") + string("standin")
+    out += string("BoundingBox") + struct.pack("<I", 3) + np.array([pos.min(0), pos.max(0), (pos.min(0) + pos.max(0)) / 2],
+                                                                  "<f4").tobytes()
+    out += np.eye(4, dtype="<f4").tobytes() + string("standin#mesh") + string("Mesh")
+    arrays = {"position": np.c_[pos, np.ones(len(pos))],
+              "normal": np.c_[np.concatenate([m.attributes["normal"][:, :3] for m in meshes]), np.zeros(len(pos))]}
+    out += struct.pack("<I", len(arrays))
+    for name, values in arrays.items():
+        out += string(name) + struct.pack("<I", len(values)) + np.asarray(values, "<f4").tobytes()
+    out += struct.pack("<II", 0, len(meshes))
+    base = 0
+    for m in meshes:
+        idx = np.asarray(m.indices, np.int64) + base
+        out += string(m.material) + struct.pack("<II", 0, len(idx)) + idx.astype("<u4").tobytes()
+        base += len(m.attributes["position"])
+    return out
 
 
 def ogre_xml(meshes) -> str:

@@ -15,7 +15,7 @@ import nauscat
 from nauscat.errors import ShaderError
 from nauscat.render.scripting.scripts import ScriptError
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"
+CORPUS = Path(os.environ.get("NAUSCAT_CORPUS", Path(__file__).resolve().parents[2] / "shared" / "nau3d-projects"))
 MODELS = CORPUS.parent / "models"
 needs_corpus = pytest.mark.corpus  # skipped, with the reason, without ../shared (conftest)
 
@@ -498,8 +498,8 @@ def test_stand_in_bench_renders_the_atomics_project_from_a_copy(tmp_path, runtim
 @needs_corpus
 @pytest.mark.parametrize("project", ["ogreTests/ogreskeletontest.xml", "geometry with adjacency/geomAdj.xml"])
 def test_stand_ins_are_placed_in_the_camera_view(tmp_path, runtime_factory, project):
-    """An Ogre XML mesh (fish.mesh.xml) and an OBJ for an .nbo (sponza.nbo, the copy names sponza.obj)
-    are written from corpus models, centred on the camera's view axis with a radius of 0.6 d tan(FOV/2):
+    """An Ogre XML mesh (fish.mesh.xml) and a Nau3D binary model (sponza.nbo) are written from corpus
+    models, centred on the camera's view axis with a radius of 0.6 d tan(FOV/2):
     the stand-in covers the image's centre and stays clear of its border."""
     cs = standins()
     copied = cs.stand_in_copy(CORPUS, project, tmp_path)
@@ -509,7 +509,8 @@ def test_stand_ins_are_placed_in_the_camera_view(tmp_path, runtime_factory, proj
     drawn = np.abs(img - background).sum(axis=-1) > 0
     assert drawn[12:36, 12:36].any() and not drawn[0].any() and not drawn[-1].any()
     if project.startswith("geometry with adjacency"):
-        assert "sponza.obj" in copied.read_text() and "sponza.nbo" not in copied.read_text()
+        assert "sponza.nbo" in copied.read_text()  # the project is left as it is: the .nbo is read
+        assert (tmp_path / "models" / "sponza" / "crytek-sponza" / "sponza.nbo").is_file()
         assert set(map(tuple, img[drawn])) == {(255, 0, 0)}  # lineAdj.geom's contours, in its red
 
 

@@ -429,7 +429,7 @@ def test_quad_pass_texture_naming_undefined_texture(tmp_path):
 
 
 @pytest.mark.parametrize("rel,phrase", [
-    ("models/sponza.nbo", "is a format nauscat does not read ('.nbo'): Nau3D's own binary model format"),
+    ("models/bezier.patch", "is a format nauscat does not read ('.patch'): Nau3D's Bezier patch format"),
     ("models/bench.cbo", "is a format nauscat does not read ('.cbo')"),
     ("models/bench.xyz", "is an unknown format ('.xyz')"),
 ])

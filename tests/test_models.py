@@ -1,6 +1,6 @@
 """The model readers on real files: Nau3D's Teapot.3ds through Assimp (against the Utah teapot's known
 proportions), Collada node transforms, PLY and STL, Assimp's errors located (its reason hidden for a
-file outside the project), the bytes the access rule passed being what Assimp reads, .nbo refused
+file outside the project), the bytes the access rule passed being what Assimp reads, .nbo read (test_nbo.py)
 by name, Ogre XML meshes with Nau3D's material names, the OBJ reader on every OBJ of the corpus, and
 Nau3D's terrain grid. CPU only (no GL); the renders of these models are in test_assets.py."""
 from __future__ import annotations
@@ -165,18 +165,20 @@ def test_assimp_reads_the_bytes_the_access_rule_passed(tmp_path):
     np.testing.assert_allclose(stl.bounds()[1], (7, 3, 0))
 
 
-def test_nbo_models_are_refused_naming_the_format(write_files):
+def test_an_nbo_that_is_not_one_is_a_located_error_when_drawn(write_files, runtime_factory):
+    """.nbo is read (nbo.py, test_nbo.py); three bytes are not an .nbo: located, no traceback."""
     root = write_files({"p.xml": """<?xml version="1.0"?>
 <project name="N"><assets><scenes><scene name="S">
   <file name="sponza.nbo"/>
- </scene></scenes></assets>
- <pipelines><pipeline name="p"><pass class="quad" name="q"><texture name="none"/></pass></pipeline></pipelines>
+ </scene></scenes><cameras><camera name="C"/></cameras></assets>
+ <pipelines><pipeline name="p"><pass class="default" name="d"><scenes><scene name="S"/></scenes><camera name="C"/></pass>
+ </pipeline></pipelines>
 </project>""", "sponza.nbo": "NBO"})
     with pytest.raises(LoadError) as info:
-        nauscat.load(str(root / "p.xml"))
-    (d,) = [d for d in info.value.errors if "sponza.nbo" in d.message]
-    assert "is a format nauscat does not read ('.nbo'): Nau3D's own binary model format" in d.message
-    assert d.location.line_col == (3, 9)
+        runtime_factory(nauscat.load(str(root / "p.xml"))).render()
+    (d,) = info.value.diagnostics
+    assert d.location.path == str(root / "sponza.nbo")
+    assert "the file ends inside the count of materials: 4 byte(s) needed, 3 left (at byte 0 of 3)" in d.message
 
 
 # ------------------------------------------------------------------------------------ Ogre XML

@@ -9,12 +9,11 @@ ASSIMP_FORMATS = (".3ds", ".dae", ".fbx", ".blend", ".ply", ".lwo", ".lws", ".lx
                   ".ase", ".ms3d", ".md2", ".md3", ".md5mesh", ".mdl", ".off", ".ac", ".ac3d", ".irr", ".irrmesh",
                   ".nff", ".xgl", ".zgl", ".gltf", ".glb", ".3mf", ".x3d", ".b3d", ".csm", ".ogex", ".iqm", ".q3o",
                   ".q3s", ".smd", ".ter", ".hmp", ".dxf", ".mesh")
-# nauscat's own readers: OBJ (better located errors) and Ogre XML meshes (Nau3D's material names)
-OWN_FORMATS = (".obj", ".mesh.xml", ".xml")
+# nauscat's own readers: OBJ (better located errors), Ogre XML meshes (Nau3D's material names) and
+# Nau3D's own binary models (.nbo, nbo.py)
+OWN_FORMATS = (".obj", ".mesh.xml", ".xml", ".nbo")
 # named, and refused with the reason
 REFUSED_FORMATS = {
-    ".nbo": "Nau3D's own binary model format; its layout cannot be learned from the files at hand (the corpus's "
-            ".nbo models are not in it), so nauscat does not guess it",
     ".cbo": "Nau3D's older binary model format, which nauscat does not read",
     ".patch": "Nau3D's Bezier patch format (for tessellation passes), which nauscat does not read",
 }
@@ -30,10 +29,10 @@ def model_extension(path: str) -> str:
 
 
 def reader_of(path: str) -> str | None:
-    """'obj', 'ogre' or 'assimp' for a model file nauscat reads; None otherwise."""
+    """'obj', 'ogre', 'nbo' or 'assimp' for a model file nauscat reads; None otherwise."""
     ext = model_extension(path)
-    if ext == ".obj":
-        return "obj"
+    if ext in (".obj", ".nbo"):
+        return ext[1:]
     if ext in (".mesh.xml", ".xml"):
         return "ogre"
     if ext in ASSIMP_FORMATS:

@@ -46,6 +46,13 @@ def _load(path, read, swap_yz, warnings, quotable, room):
             warnings.append(str(Diagnostic("warning", "SWAP_YZ has no effect on an Ogre mesh (Nau3D applies it in "
                                            "its Assimp loader only)", Location(path_override=path))))
         return load_ogre_xml(path, read(path, "model"), warnings)
+    if kind == "nbo":
+        from .nbo import load_nbo
+
+        if swap_yz and warnings is not None:
+            warnings.append(str(Diagnostic("warning", "SWAP_YZ has no effect on an .nbo model (Nau3D applies it in "
+                                           "its Assimp loader only)", Location(path_override=path))))
+        return load_nbo(path, read(path, "model"), warnings, room)
     if kind == "assimp":
         from .assimp import load_assimp
 
