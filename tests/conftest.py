@@ -28,18 +28,30 @@ def gl_ctx():
     ctx.release()
 
 
+def write_tree(base: Path, files: dict[str, str], dedent: bool = False) -> Path:
+    """Writes {"p.xml": "...", "shaders/a.frag": "..."} under base (folders made); returns base."""
+    for name, text in files.items():
+        path = base / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(textwrap.dedent(text).lstrip("\n") if dedent else text, encoding="utf-8")
+    return base
+
+
+def render_project(make_runtime, path, *, frames: int = 1, defines=None, **runtime_options):
+    """Loads a project file and renders it on a runtime from `make_runtime` (the runtime_factory
+    fixture); returns (project, runtime)."""
+    import nauscat
+
+    project = nauscat.load(str(path), defines=defines)
+    rt = make_runtime(project, **runtime_options)
+    rt.render(frames)
+    return project, rt
+
+
 @pytest.fixture
 def write_files(tmp_path):
     """write_files({"p.xml": "...", "shaders/a.frag": "..."}) -> tmp_path (texts are dedented)."""
-
-    def write(files: dict[str, str]) -> Path:
-        for name, text in files.items():
-            path = tmp_path / name
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(textwrap.dedent(text).lstrip("\n"))
-        return tmp_path
-
-    return write
+    return lambda files: write_tree(tmp_path, files, dedent=True)
 
 
 @pytest.fixture

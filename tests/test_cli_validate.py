@@ -7,6 +7,7 @@ from pathlib import Path
 
 import nauscat
 from nauscat.cli import main
+from tests.conftest import write_tree
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -80,11 +81,9 @@ THREE_PASSES = GOOD.replace(" </assets>", '  <materialLibs><materialLib filename
 
 
 def write(tmp_path: Path, text: str, name: str = "p.xml", **extra: str) -> Path:
-    for rel, body in extra.items():
-        (tmp_path / rel.replace("__", ".")).write_text(body)
-    path = tmp_path / name
-    path.write_text(text)
-    return path
+    """The project as `name`, and each keyword as a file (`lib__mlib` is lib.mlib)."""
+    write_tree(tmp_path, {**{rel.replace("__", "."): body for rel, body in extra.items()}, name: text})
+    return tmp_path / name
 
 
 def pos(text: str, needle: str, delta: int = 0) -> tuple[int, int]:

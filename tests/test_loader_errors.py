@@ -10,6 +10,7 @@ import pytest
 import nauscat
 from nauscat.errors import LoadError
 from nauscat.project.model import DEFAULT_LIB
+from tests.conftest import write_tree
 
 # ------------------------------------------------------------------------------------------ helpers
 
@@ -73,11 +74,7 @@ def mlib_xml(body: str, name: str = "L") -> str:
     return f'<?xml version="1.0"?>\n<materialLib name="{name}">\n{body}\n</materialLib>\n'
 
 
-def write(base: Path, files: dict[str, str]) -> None:
-    for rel, text in files.items():
-        path = base / rel
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
+write = write_tree
 
 
 def make(tmp_path: Path, text: str, files: dict[str, str] | None = None, name: str = "p.xml") -> Path:

@@ -15,7 +15,7 @@ import nauscat
 from nauscat.physics import Atmosphere, mie, rayleigh
 from nauscat.physics.reference import optical_depth, single_scattering
 from nauscat.studies.reference import atmosphere_of, reference_image
-from tests.conftest import REPO
+from tests.conftest import REPO, render_project
 
 SCENES = {"earth-from-space": ("globe", "close", "limb"), "sunrise": ("below", "rising", "high")}
 PORTS = ("bruneton", "hillaire")
@@ -120,10 +120,8 @@ def transmittance_r_mu(i, j, w, h, atm):
 
 
 def render(runtime_factory, scene, port, pipeline, size=(16, 16), frames=1, **defines):
-    project = nauscat.load(project_path(scene, port), defines=defines)
-    rt = runtime_factory(project, size=size, pipeline=pipeline)
-    rt.render(frames)
-    return project, rt
+    return render_project(runtime_factory, project_path(scene, port), frames=frames, defines=defines,
+                          size=size, pipeline=pipeline)
 
 
 @pytest.mark.parametrize("port", PORTS)
