@@ -374,7 +374,7 @@ def test_single_scattering_matches_independent_trapezoid(preset, origin_fn, dire
     expected = _trapezoid_single_scattering(a, origin, direction, sun)
     assert np.all(expected > 0)
     if rtol > 2e-4:  # the shadow cases really cross the shadow edge inside the atmosphere
-        t0, t1 = reference._segment(a, origin, direction[None])
+        t0, t1 = reference.segment(a, origin, direction[None])
         lo, hi = reference._shadow_interval(a, origin, direction[None], sun)
         assert t0[0] < lo[0] < t1[0] and t0[0] < hi[0] < t1[0]
     np.testing.assert_allclose(got, expected, rtol=rtol)

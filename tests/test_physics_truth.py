@@ -127,7 +127,7 @@ def test_order_one_is_the_single_scattering_reference(preset):
     space_rays = np.array([[0.0, 1.0, 0.1], [0.0, math.sqrt(1 - limb**2), limb], [0.0, 1.0, 0.5]])
     for origin, d in ((on_ground(a), rays), (space, space_rays)):
         d = d / np.linalg.norm(d, axis=1, keepdims=True)
-        out = reference.radiance(a, origin, d, sun, orders=1)
+        out = truth.radiance(a, origin, d, sun, orders=1)
         single = reference.single_scattering(a, origin, d, sun)
         sky = out.kind == truth.SKY
         assert sky.any()
@@ -139,7 +139,7 @@ def test_order_one_is_the_single_scattering_reference(preset):
         assert np.all(out.multiple == 0) and out.orders == 1
         ground = out.kind == truth.GROUND
         if ground.any():  # plus the sunlit ground seen through the air, in closed form
-            p = origin + reference._segment(a, origin, d)[1][:, None] * d
+            p = origin + reference.segment(a, origin, d)[1][:, None] * d
             mu_s = p[ground] @ sun / a.planet_radius
             t_sun = np.exp(-reference.optical_depth(a, a.planet_radius, mu_s))
             direct = (reference.transmittance(a, origin, d[ground]) * a.albedo_at(p[ground]) / math.pi

@@ -1,5 +1,5 @@
 """The `nauscat` command line: argument parsing (parser.py), the commands (commands.py, studies.py), and
-here the messages and exit codes — nothing else.
+here the messages and exit codes (messages.py) — nothing else.
 
 Run as a program (`nauscat ...`, `python -m nauscat ...`), each command works in a child process the
 parent watches (isolate.py): Ctrl-C ends the command within a second even while the GL driver is busy
@@ -11,21 +11,9 @@ from __future__ import annotations
 import os
 import sys
 
+from .messages import (EXIT_BAD_INPUT, EXIT_GL, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_TIMEOUT,  # noqa: F401
+                       print_diagnostics, say)
 from .parser import build_parser
-
-EXIT_OK, EXIT_BAD_INPUT, EXIT_GL, EXIT_INTERNAL, EXIT_TIMEOUT, EXIT_INTERRUPTED = 0, 2, 3, 70, 124, 130
-
-
-def say(text: str = "", err: bool = False) -> None:
-    """Print, with terminal control characters escaped (names come from untrusted files)."""
-    from ..errors import printable  # here, not at import: `nauscat --help` imports no dataclasses
-
-    print(printable(text), file=sys.stderr if err else sys.stdout)
-
-
-def print_diagnostics(diags) -> None:
-    for d in diags:
-        print(str(d), file=sys.stderr)
 
 
 def main(argv: list[str] | None = None, *, isolate: bool = False) -> int:

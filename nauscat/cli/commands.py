@@ -7,7 +7,7 @@ import sys
 import time
 
 from ..errors import NauscatError
-from . import EXIT_OK, print_diagnostics, say
+from .messages import EXIT_OK, print_diagnostics, say
 
 _print_diagnostics = print_diagnostics
 

@@ -22,7 +22,7 @@ POLL = 0.02
 
 
 def run_watched(work, args) -> int:
-    from . import EXIT_INTERNAL, say
+    from .messages import EXIT_INTERNAL, say
 
     sys.stdout.flush()
     sys.stderr.flush()
@@ -69,7 +69,7 @@ def _terminated(sig, _frame):
 
 
 def _wait(pid: int, args, timeout, start) -> int:
-    from . import EXIT_GL, EXIT_INTERRUPTED, EXIT_TIMEOUT, say
+    from .messages import EXIT_GL, EXIT_INTERRUPTED, EXIT_TIMEOUT, say
 
     try:
         while True:

@@ -201,8 +201,8 @@ class Medium:
         """Scaled transmittance to the top towards the sun (ignoring the planet; multiply by the
         visibility), r and mu_s flat."""
         a = self.atmosphere
-        nodes, weights = reference._unit_nodes(samples)
-        col_r, col_m = reference._columns(r, mu_s, a.planet_radius, a.top_radius,
+        nodes, weights = reference.unit_nodes(samples)
+        col_r, col_m = reference.columns(r, mu_s, a.planet_radius, a.top_radius,
                                           [a.rayleigh_scale_height, a.mie_scale_height], nodes, weights)
         col_o = rays.ozone.column(a, r, mu_s, rays.path_to_top(r, mu_s, a.top_radius)) if a.has_ozone else 0 * r
         return np.exp(-self.optical_depth(col_r, col_m, col_o))

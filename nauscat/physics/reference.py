@@ -10,7 +10,7 @@ the ray; p_R is the Rayleigh phase and p_M the Cornette–Shanks phase, both nor
 sphere; τ are optical depths with extinction β_R ρ_R + β_M,ext ρ_M + β_O ρ_O (the ozone tent's column
 is integrated in closed form, physics/ozone.py, so its kinks cost no accuracy); V = 0 where the sun ray
 hits the planet (hard planet shadow). Rays that miss the atmosphere give 0. Multiple scattering and
-the ground are in `radiance` (physics/truth.py).
+the ground are in `truth.radiance` (physics/truth.py).
 
 Integration scheme. Every line integral uses composite Gauss–Legendre quadrature with 8 nodes per
 sub-interval (`NODES_PER_INTERVAL`); `samples` is rounded up to a multiple of 8.
@@ -65,7 +65,7 @@ def _n_intervals(samples: int, minimum: int = 1) -> int:
     return max(minimum, math.ceil(int(samples) / NODES_PER_INTERVAL))
 
 
-def _unit_nodes(samples: int):
+def unit_nodes(samples: int):
     """Composite Gauss–Legendre on [0, 1] with equal sub-intervals: nodes (Q,), weights (Q,), Σw = 1."""
     k = _n_intervals(samples)
     starts = np.arange(k) / k
@@ -79,7 +79,7 @@ def _unit_nodes(samples: int):
 _path_to_top = path_to_top
 
 
-def _columns(r, mu, planet_radius, top_radius, scale_heights, nodes, weights):
+def columns(r, mu, planet_radius, top_radius, scale_heights, nodes, weights):
     """∫ exp(−(r(s) − planet_radius)/H) ds to the top for each H, r and mu flat (P,). Ignores the
     planet (the exponential continues below the ground). Returns a list of (P,) arrays."""
     length = _path_to_top(r, mu, top_radius)
@@ -104,8 +104,8 @@ def column_density(planet_radius, top_radius, r, mu, scale_height, samples=256):
     top_radius (vectorised over r and mu, which broadcast). The planet is ignored: for rays that go
     below the ground the exponential is continued there (density > 1). Composite Gauss–Legendre."""
     r, mu = np.broadcast_arrays(np.asarray(r, float), np.asarray(mu, float))
-    nodes, weights = _unit_nodes(samples)
-    (col,) = _columns(r.ravel(), mu.ravel(), float(planet_radius), float(top_radius), [float(scale_height)],
+    nodes, weights = unit_nodes(samples)
+    (col,) = columns(r.ravel(), mu.ravel(), float(planet_radius), float(top_radius), [float(scale_height)],
                       nodes, weights)
     return col.reshape(r.shape)[()]
 
@@ -116,8 +116,8 @@ def optical_depth(atmosphere, r, mu, samples=256):
     `column_density` it ignores the planet."""
     a = atmosphere
     r, mu = np.broadcast_arrays(np.asarray(r, float), np.asarray(mu, float))
-    nodes, weights = _unit_nodes(samples)
-    col_r, col_m = _columns(r.ravel(), mu.ravel(), a.planet_radius, a.top_radius,
+    nodes, weights = unit_nodes(samples)
+    col_r, col_m = columns(r.ravel(), mu.ravel(), a.planet_radius, a.top_radius,
                             [a.rayleigh_scale_height, a.mie_scale_height], nodes, weights)
     tau = col_r[:, None] * a.beta_rayleigh + col_m[:, None] * a.beta_mie_extinction
     if a.has_ozone:
@@ -137,7 +137,7 @@ def _roots(b, c):
     return np.minimum(q, other), np.maximum(q, other)
 
 
-def _segment(atmosphere, origin, dirs):
+def segment(atmosphere, origin, dirs):
     """[t0, t1] of each ray inside the atmosphere, cut at the ground; t1 = t0 = 0 for misses and for
     a camera below the ground."""
     b = dirs @ origin
@@ -193,7 +193,7 @@ def _view_ozone(atmosphere, origin, dirs, t0, t):
     return ozone.column(atmosphere, r0, mu0.reshape(-1, *extra), t) - start
 
 
-def _as_rays(origin, directions):
+def as_rays(origin, directions):
     origin = np.asarray(origin, dtype=float).reshape(3)
     dirs = np.asarray(directions, dtype=float).reshape(-1, 3)
     dirs = dirs / np.linalg.norm(dirs, axis=1, keepdims=True)
@@ -213,28 +213,28 @@ def single_scattering(atmosphere, origin, directions, sun_direction, samples=128
     here); sun_direction (3,): unit vector TOWARDS the sun. See the module docstring for the model
     and the quadrature; `samples` view and `sun_samples` sun-ray nodes, rounded up to multiples of 8
     (at least 24 view nodes, so that both shadow edges get their own boundary)."""
-    return _single_scattering(atmosphere, origin, directions, sun_direction, samples, sun_samples)[0]
+    return single_scattering_terms(atmosphere, origin, directions, sun_direction, samples, sun_samples)[0]
 
 
-def _single_scattering(atmosphere, origin, directions, sun_direction, samples=128, sun_samples=64, deltas=()):
+def single_scattering_terms(atmosphere, origin, directions, sun_direction, samples=128, sun_samples=64, deltas=()):
     """single_scattering, and for each delta-M weight f in `deltas` the same integral with the Mie
     extinction lowered by f·β_M,sca in both transmittances (the single-scattering term of Nakajima
     and Tanaka's TMS correction: the true phase and scattering, the scaled medium's transmittance).
     A delta may be (f, same_side(r, μ_view)): the view leg's lowering is then weighted by the share
     of the forward peak on the view's side of the horizon at each point. Returns [L, L_f1, ...]."""
     a = atmosphere
-    origin, dirs = _as_rays(origin, directions)
+    origin, dirs = as_rays(origin, directions)
     sun = np.asarray(sun_direction, dtype=float).reshape(3)
     sun = sun / np.linalg.norm(sun)
     k = _n_intervals(samples, minimum=3)
-    sun_nodes, sun_weights = _unit_nodes(sun_samples)
+    sun_nodes, sun_weights = unit_nodes(sun_samples)
     out = np.zeros((len(dirs), 3))
     scaled = [np.zeros((len(dirs), 3)) for _ in deltas]
     heights = [a.rayleigh_scale_height, a.mie_scale_height]
     oo = float(origin @ origin)
     for sl in _chunks(len(dirs), k * NODES_PER_INTERVAL * len(sun_nodes)):
         d = dirs[sl]
-        t0, t1 = _segment(a, origin, d)
+        t0, t1 = segment(a, origin, d)
         lo, hi = _shadow_interval(a, origin, d, sun)
         edges = _view_boundaries(t0, t1, lo, hi, k)
         half = 0.5 * np.diff(edges, axis=1)  # (n, k)
@@ -255,7 +255,7 @@ def _single_scattering(atmosphere, origin, directions, sun_direction, samples=12
         # sun: visibility, then optical depth to the top for the lit nodes only
         mu_s = ((origin @ sun) + t * (d @ sun)[:, None, None]) / np.where(r > 0, r, 1.0)
         lit = ~((mu_s < 0) & (r * r * (1.0 - mu_s * mu_s) < a.planet_radius**2)) & (half[:, :, None] > 0)
-        sun_r, sun_m = _columns(r[lit], mu_s[lit], a.planet_radius, a.top_radius, heights, sun_nodes,
+        sun_r, sun_m = columns(r[lit], mu_s[lit], a.planet_radius, a.top_radius, heights, sun_nodes,
                                 sun_weights)
         tau[lit] += sun_r[:, None] * a.beta_rayleigh + sun_m[:, None] * a.beta_mie_extinction
         if a.has_ozone:
@@ -290,15 +290,15 @@ def transmittance(atmosphere, origin, directions, samples=256):
     meets the ground (what the ground shaders' c1 stands for). Rays that miss the atmosphere: 1;
     a camera below the ground: 0."""
     a = atmosphere
-    origin, dirs = _as_rays(origin, directions)
+    origin, dirs = as_rays(origin, directions)
     if float(origin @ origin) < a.planet_radius**2:
         return np.zeros((len(dirs), 3))
-    nodes, weights = _unit_nodes(samples)
+    nodes, weights = unit_nodes(samples)
     out = np.ones((len(dirs), 3))
     oo = float(origin @ origin)
     for sl in _chunks(len(dirs), len(nodes)):
         d = dirs[sl]
-        t0, t1 = _segment(a, origin, d)
+        t0, t1 = segment(a, origin, d)
         length = (t1 - t0)[:, None]
         t = t0[:, None] + length * nodes
         r = np.sqrt(np.maximum(oo + 2.0 * t * (d @ origin)[:, None] + t * t, 0.0))
@@ -331,15 +331,3 @@ def camera_rays(position, view, up, fov_degrees, width, height):
     dirs = (f[None, None, :] + (x_ndc * tan_x)[None, :, None] * s + (y_ndc * tan_y)[:, None, None] * u)
     dirs = dirs.reshape(-1, 3)
     return dirs / np.linalg.norm(dirs, axis=1, keepdims=True)
-
-
-def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, **options):
-    """The full reference of N rays: every scattering order (or orders 1..`orders`), ozone and the
-    ground, with error bars — a `truth.Radiance` (radiance, uncertainty, single, multiple, kind,
-    by_order). orders=1 is single_scattering for sky rays (plus the sunlit ground where a ray meets
-    it); orders=None is converged. The method and its error bars: physics/truth.py; options:
-    truth.radiance's (resolution, samples, sun_samples, precomputed, by_order, error_estimate,
-    tolerance)."""
-    from . import truth  # truth builds on this module
-
-    return truth.radiance(atmosphere, origin, directions, sun_direction, orders=orders, **options)

@@ -162,8 +162,8 @@ def _delta(medium):
 def single_parts(atmosphere, origin, directions, sun_direction, resolution=None, samples=128, sun_samples=64):
     """The single-scattering pass of `radiance` on its own ([L, L_TMS fine, L_TMS coarse]), so that
     it can run while the fields are being solved; pass the result to radiance(single=...)."""
-    origin, dirs = reference._as_rays(origin, directions)
-    return reference._single_scattering(atmosphere, origin, dirs, sun_direction, samples=samples,
+    origin, dirs = reference.as_rays(origin, directions)
+    return reference.single_scattering_terms(atmosphere, origin, dirs, sun_direction, samples=samples,
                                         sun_samples=sun_samples, deltas=deltas(atmosphere, resolution))
 
 
@@ -176,7 +176,7 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
     (their orders must match). samples / sun_samples are single_scattering's. progress(done, total)
     is called as chunks of rays are finished."""
     a = atmosphere
-    origin, dirs = reference._as_rays(origin, directions)
+    origin, dirs = reference.as_rays(origin, directions)
     sun = np.asarray(sun_direction, dtype=float).reshape(3)
     sun = sun / np.linalg.norm(sun)
     if precomputed is None:
@@ -193,9 +193,9 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
     if single is not None:  # from single_parts, for the fields' resolution
         single, *tms = single
     else:
-        single, *tms = reference._single_scattering(a, origin, dirs, sun, samples=samples, sun_samples=sun_samples,
+        single, *tms = reference.single_scattering_terms(a, origin, dirs, sun, samples=samples, sun_samples=sun_samples,
                                                     deltas=deltas)
-    t0, t1 = reference._segment(a, origin, dirs)
+    t0, t1 = reference.segment(a, origin, dirs)
     hits, points = _ground_info(a, origin, dirs, t1)
     kind = np.where(hits, GROUND, np.where(t1 > t0, SKY, SPACE)).astype(np.int8)
     inside = float(origin @ origin) < a.planet_radius**2

@@ -9,7 +9,6 @@ Each configuration runs in its own process with its own GL context (a process po
 cluster); the references are computed once, in the parent, and cached on disk (studies/truths.py)."""
 from __future__ import annotations
 
-import math
 import os
 import statistics
 import time
@@ -23,17 +22,13 @@ from ..progress import Progress
 from . import methods as M
 from . import truths
 from .common import projects_folder, worker_init
+from .rows import AMORTISE_FRAMES, BASELINE, REGIONS, groups, is_baseline, pareto_front
 
 REPO_PROJECTS = projects_folder()
 SCENES = {"earth-from-space": "limb", "sunrise": "rising"}  # views where the sky fills much of the frame
 FULL = {"sizes": ((128, 128),), "frames": 20, "warmup": 3, "quick": False}
 QUICK = {"sizes": ((64, 64),), "frames": 5, "warmup": 2, "quick": True}
-# O'Neil's original, the baseline every time is also given against: the method that declares the
-# RENDERER attribute bBaseline, at 2 samples per ray and 96 slices (GPU Gems 2, chapter 16)
-BASELINE = {"SAMPLES": 2.0, "EARTH_SLICES": 96.0}
-AMORTISE_FRAMES = 60  # the precomputation is shown as its own column and spread over this many frames
 PRECOMPUTE_REPEATS = 3
-REGIONS = ("sky", "ground")
 AGAINST = ("truth", "single", "numerical", "model")
 
 
@@ -324,11 +319,6 @@ def run_sweep(configs: list[Config], frames: int, warmup: int, workers: int | No
     return with_baseline_ratios(results)
 
 
-def is_baseline(row: dict) -> bool:
-    tuned = dict(map(tuple, row.get("tuned", ())))
-    return bool(row.get("baseline")) and all(tuned.get(k) == v for k, v in BASELINE.items())
-
-
 def with_baseline_ratios(results: list[dict]) -> list[dict]:
     """Each row's time against the baseline of its view and size measured in the same run."""
     for rows in groups(results).values():
@@ -337,24 +327,6 @@ def with_baseline_ratios(results: list[dict]) -> list[dict]:
             r["x_baseline"] = None if base is None else r["ms_median"] / base["ms_median"]
             r["x_baseline_amortised"] = None if base is None else r["amortised_ms"] / base["ms_median"]
     return results
-
-
-def pareto_front(results: list[dict], error_key: str = "rel_rmse", time_key: str = "amortised_ms") -> list[dict]:
-    """The configurations no other one beats on both time and error (rows without the error are left out)."""
-    front, best = [], math.inf
-    rows = [r for r in results if r.get(error_key) is not None and r.get(time_key) is not None]
-    for r in sorted(rows, key=lambda r: (r[time_key], r[error_key])):
-        if r[error_key] < best:
-            front.append(r)
-            best = r[error_key]
-    return front
-
-
-def groups(results: list[dict]) -> dict[tuple, list[dict]]:
-    out: dict[tuple, list[dict]] = {}
-    for r in results:
-        out.setdefault((r["scene"], r["pipeline"], tuple(r["size"])), []).append(r)
-    return out
 
 
 # ------------------------------------------------------------------------------------- outputs

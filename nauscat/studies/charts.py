@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 
-from .bench import AMORTISE_FRAMES, REGIONS, groups, is_baseline, pareto_front
+from .rows import AMORTISE_FRAMES, REGIONS, groups, is_baseline, pareto_front
 
 PALETTE = ["#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#2ca02c", "#8c564b", "#e377c2", "#17becf", "#bcbd22",
            "#7f7f7f"]

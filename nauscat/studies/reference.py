@@ -212,7 +212,7 @@ def reference_image(project: m.Project, pipeline: str | None = None, size: tuple
                           use_cache=use_cache, tile_rays=tile_rays)
 
 
-def _atmosphere_key(atm: Atmosphere) -> list:
+def atmosphere_key(atm: Atmosphere) -> list:
     import dataclasses
     return [[f.name, getattr(atm, f.name)] for f in dataclasses.fields(atm)]
 
@@ -225,7 +225,7 @@ def full_reference(atm: Atmosphere, origin, rays, to_sun, size, *, orders=None, 
     w, h = size
     res = resolution or multiple.Resolution()
     version = cache.code_version(*_CODE)
-    image_key = "truth-" + cache.key(_atmosphere_key(atm), origin, rays, to_sun, size, orders, samples, sun_samples,
+    image_key = "truth-" + cache.key(atmosphere_key(atm), origin, rays, to_sun, size, orders, samples, sun_samples,
                                      repr(res), tolerance, version) + ".pkl"
     if use_cache:
         hit = cache.load(image_key)
@@ -257,7 +257,7 @@ def full_reference(atm: Atmosphere, origin, rays, to_sun, size, *, orders=None, 
 
 def _fields(atm, orders, res, tolerance, runner, progress, use_cache, version) -> truth.Precomputed:
     """The fine and coarse multiple-scattering fields, solved side by side, cached."""
-    key = "fields-" + cache.key(_atmosphere_key(atm), orders, repr(res), tolerance, version) + ".pkl"
+    key = "fields-" + cache.key(atmosphere_key(atm), orders, repr(res), tolerance, version) + ".pkl"
     if use_cache:
         hit = cache.load(key)
         if isinstance(hit, truth.Precomputed):

@@ -81,11 +81,11 @@ def resolution(quick: bool = False):
 
 def _array(project, pipeline: str, size, orders, ground: bool | None, grid=None) -> str:
     """The .npz of one reference (computed on first use)."""
-    from .reference import _atmosphere_key, atmosphere_of, reference_image, view_of
+    from .reference import atmosphere_key, atmosphere_of, reference_image, view_of
 
     camera, light = view_of(project, pipeline)
     atm = atmosphere_of(project)
-    key = _digest(_atmosphere_key(atm), [camera.values[k] for k in ("POSITION", "VIEW", "UP", "FOV")],
+    key = _digest(atmosphere_key(atm), [camera.values[k] for k in ("POSITION", "VIEW", "UP", "FOV")],
                   light.values["DIRECTION"], list(size), orders, ground, repr(grid),
                   cache.code_version("physics/*.py", "studies/reference.py"))
     path = cache.cache_dir() / f"truth-{key}.npz"
