@@ -208,6 +208,21 @@ class Medium:
         return np.exp(-self.optical_depth(col_r, col_m, col_o))
 
 
+_MEDIA: dict = {}
+
+
+def medium_of(atmosphere, l_max: int) -> Medium:
+    """Medium(atmosphere, l_max), kept for the atmosphere object's lifetime (its phase moments and
+    forward-peak tables are built once, not on every ray chunk)."""
+    key = (id(atmosphere), l_max)
+    hit = _MEDIA.get(key)
+    if hit is None or hit.atmosphere is not atmosphere:
+        if len(_MEDIA) > 32:
+            _MEDIA.clear()
+        hit = _MEDIA[key] = Medium(atmosphere, l_max)
+    return hit
+
+
 def sun_zenith_nodes(n: int) -> np.ndarray:
     """n sun-zenith angles on [0, π], about 4× denser in the 25° around the terminator (96°) where
     the light changes fastest with the sun's height."""
@@ -335,7 +350,7 @@ class Field:
         return len(self.moments)
 
     def medium(self, atmosphere, gather=False) -> Medium:
-        return Medium(atmosphere, self.resolution.gather_l if gather else self.resolution.l_max)
+        return medium_of(atmosphere, self.resolution.gather_l if gather else self.resolution.l_max)
 
     def transport_moments(self, atmosphere, groups) -> Moments:
         """Moments of sums of transport orders (groups of 1-based orders)."""

@@ -9,9 +9,11 @@ brute-force reference):
 - orders ≥ 2 come from the multiple-scattering field of physics/multiple.py (scattering orders
   iterated on an (r, μ_s) grid of spherical-harmonic moments in the delta-M scaled medium, and its
   high-degree gather pass): the field's scattering density J_{≥2} is integrated along the view ray,
-  and a ground point adds T̃_view·(α/π)·E_sky (the sky's irradiance, orders ≥ 1 of the field) plus
-  (α/π)·E·μ_s·(T̃_sun T̃_view − T_sun T_view), the forward-scattered sunlight delta-M counts in
-  the beam. The ground's own albedo (texture) enters this last bounce exactly; in the transport
+  and a ground point adds T̃_view·(α/π)·E_sky plus (α/π)·E·μ_s·T_sun·(T̃_view − T_view) (the
+  reflected sunlight Mie's forward peak scatters along the view, which delta-M counts in the beam).
+  E_sky is the cosine-weighted hemisphere integral of this module's own sky radiance at the ground
+  (`ground_skylight`, physics/skylight.py: the exact single scattering with its whole forward peak
+  and the field's orders ≥ 2), so the ground reflects the sky the view rays see, in twilight too. The ground's own albedo (texture) enters this last bounce exactly; in the transport
   between air and ground (the field) the ground is its mean albedo — a model choice (a textured
   ground breaks the spherical symmetry the grid relies on), not a numerical error;
 - the TMS term (Nakajima & Tanaka 1988): light forward-scattered by Mie's peak before or after its
@@ -29,7 +31,9 @@ Error bars. `uncertainty` adds
   physics/montecarlo.py, the plane-parallel limit and energy conservation: tests, bench/truth_check.py);
 - for orders=None, the orders not computed: the last order's contribution times q/(1 − q), q the
   largest ratio of successive orders on the grid (a geometric series);
-- 1e-6 of the single scattering and of the direct ground term (their quadrature, measured 2e-7).
+- 1e-6 of the single scattering and of the direct ground term (their quadrature, measured 2e-7);
+- on the ground, (α/π)·T̃_view times the sky irradiance's error: the sky's own error bar integrated
+  over the hemisphere, the hemisphere rule's error and the interpolation over the sun's elevation.
 Not in them: the model's own approximations (the mean-albedo ground in the transport, the forward
 peak's share near the horizon, a point sun). Space (rays that miss the atmosphere) is black; the
 sun is a point (no disc is drawn).
@@ -41,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import multiple, rays, reference
+from . import multiple, rays, reference, skylight
 
 SKY, GROUND, SPACE = 2, 1, 0
 SINGLE_RELATIVE_ERROR = 1e-6
@@ -69,6 +73,7 @@ class Precomputed:
     fine: multiple.Field
     coarse: multiple.Field | None
     orders: int | None
+    skylight: skylight.Skylight | None = None  # the ground's sky irradiance (ground_skylight fills it)
 
 
 def precompute(atmosphere, orders=None, resolution=None, error_estimate=True, tolerance=1e-3,
@@ -83,6 +88,34 @@ def precompute(atmosphere, orders=None, resolution=None, error_estimate=True, to
         # the coarse twin computes the same orders as the fine one (the order truncation is not its job)
         coarse = multiple.solve(atmosphere, res.coarse(), orders=fine.orders + 1)
     return Precomputed(fine, coarse, orders)
+
+
+def ground_skylight(atmosphere, precomputed: Precomputed, rule: int = skylight.RULE,
+                    coarse_rule: int = skylight.COARSE_RULE, samples=64, sun_samples=32) -> skylight.Skylight:
+    """The sky's irradiance on the ground by sun elevation (physics/skylight.py), integrated from
+    this module's own sky radiance over the hemisphere, so that the ground reflects the sky the view
+    rays see. Computed once per Precomputed (stored on it). With orders = N the ground reflects the
+    sky's orders 1..N−1 (the ground pixel then has orders up to N)."""
+    if precomputed.skylight is not None:
+        return precomputed.skylight
+    a = atmosphere
+    origin = np.array([0.0, 0.0, a.planet_radius + 1e-6 * a.thickness])
+    limited = precomputed.orders is not None
+    elevations = np.radians(skylight.ELEVATIONS_DEG)
+    rows = []
+    for el in elevations:
+        sun = np.array([math.cos(el), 0.0, math.sin(el)])
+        (dirs, w), (dirs_c, w_c) = (skylight.hemisphere_rule(float(el), float(a.g), n) for n in (rule, coarse_rule))
+        sky = radiance(a, origin, np.concatenate([dirs, dirs_c]), sun, orders=precomputed.orders,
+                       precomputed=precomputed, by_order=limited, samples=samples, sun_samples=sun_samples)
+        multiple_part = sky.multiple - (sky.by_order[:, -1] if limited else 0.0)
+        sums = [[ww @ part[sl] for part in (sky.single, multiple_part, sky.uncertainty)]
+                for ww, sl in ((w, slice(0, len(w))), (w_c, slice(len(w), None)))]
+        (e1, em, eu), (c1, cm, _) = sums
+        rows.append((e1, em, eu, np.abs(e1 + em - c1 - cm)))
+    single, multiple_part, unc, rule_error = (np.array(x) for x in zip(*rows))
+    precomputed.skylight = skylight.Skylight(elevations, single, multiple_part, unc, rule_error)
+    return precomputed.skylight
 
 
 def _ground_info(atmosphere, origin, dirs, t1):
@@ -150,8 +183,8 @@ def deltas(atmosphere, resolution=None) -> tuple:
     gather medium's (with the same-side share), its coarse twin's, and the gather medium's without
     the same-side share (the bound of that approximation)."""
     res = resolution or multiple.Resolution()
-    fine = multiple.Medium(atmosphere, res.gather_l)
-    return (_delta(fine), _delta(multiple.Medium(atmosphere, res.coarse().gather_l)), fine.f)
+    fine = multiple.medium_of(atmosphere, res.gather_l)
+    return (_delta(fine), _delta(multiple.medium_of(atmosphere, res.coarse().gather_l)), fine.f)
 
 
 def _delta(medium):
@@ -221,6 +254,12 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
         uncertainty[g] += SINGLE_RELATIVE_ERROR * direct
     if by_order:
         by[:, 0] = order1
+    if n_field and len(g):
+        # the sky's irradiance on the ground, from the sky the view rays see (ground_skylight)
+        sky = ground_skylight(a, precomputed)
+        ground["sky_single"], ground["sky_multiple"] = np.zeros((n, 3)), np.zeros((n, 3))
+        ground["sky_single"][g], ground["sky_multiple"][g], sky_unc, _ = sky.at(ground["mu"][g])
+        uncertainty[g] += ground["albedo"][g] / math.pi * sky_unc
     if n_field:
         parts = _field_parts(fine, a, origin, dirs, sun, t0, t1, ground, by_order, progress)
         # light forward-scattered by Mie before or after its one wide-angle scattering: the scaled
@@ -258,9 +297,6 @@ def _field_parts(field, a, origin, dirs, sun, t0, t1, ground, by_order, progress
     gather = field.gather_moments(a)
     groups = [[n_f]] + ([[k] for k in range(1, n_f + 1)] if by_order else [])
     transport = field.transport_moments(a, groups)
-    med_t = field.medium(a)
-    ground_groups = [[1], list(range(2, n_f + 1)) or [1], [n_f]]
-    e_stack = field.ground_stack(ground_groups)  # (sun, 3 groups, 3)
     out = {"second": np.zeros((n, 3)), "rest": np.zeros((n, 3)), "last": np.zeros((n, 3))}
     if by_order:
         out["each"] = np.zeros((n, n_f, 3))
@@ -280,23 +316,20 @@ def _field_parts(field, a, origin, dirs, sun, t0, t1, ground, by_order, progress
             loc = sel - sl.start
             mu = ground["mu"][sel]
             alb = ground["albedo"][sel] / math.pi
-            e_sky = field.ground_at(e_stack, mu)  # (S, 3 groups, 3)
-            t_s = np.zeros((len(sel), 3))
-            lit = mu > 0
-            if lit.any():
-                t_s[lit] = med_t.sun_transmittance(np.full(lit.sum(), a.planet_radius), mu[lit], samples=64)
+            t_s = ground["t_sun"][sel]
             tv = t_transport[loc]
-            # the delta-M forward peak of the sun's beam and of the reflected light: second-order light
-            aureole = alb * a.sun_irradiance * np.maximum(mu, 0)[:, None] * (t_s * tv - ground["t_sun"][sel]
-                                                                            * ground["t_view"][sel])
-            out["second"][sel] += alb * tv * e_sky[:, 0] + aureole
-            if n_f >= 2:
-                out["rest"][sel] += alb * tv * e_sky[:, 1]
-            out["last"][sel] += alb * tv * e_sky[:, 2] + (aureole if n_f == 1 else 0.0)
+            # the sky's irradiance (orders 1 and ≥ 2 of the sky) reflected; the delta-M transmittance
+            # of the view leg keeps the reflected light Mie's forward peak scatters along the ray,
+            # the direct sun's included (second-order light)
+            forward_view = alb * a.sun_irradiance * np.maximum(mu, 0)[:, None] * t_s * (tv - ground["t_view"][sel])
+            out["second"][sel] += alb * tv * ground["sky_single"][sel] + forward_view
+            out["rest"][sel] += alb * tv * ground["sky_multiple"][sel]
+            if n_f == 1:
+                out["last"][sel] += alb * tv * ground["sky_single"][sel] + forward_view
             if by_order:
                 each_e = field.ground_at(field.ground_stack([[k] for k in range(1, n_f + 1)]), mu)
                 out["each"][sel] += alb[:, None] * tv[:, None] * each_e
-                out["each"][sel, 0] += aureole
+                out["each"][sel, 0] += forward_view
         if progress:
             progress(min(n, i + _CHUNK_RAYS), n)
     return out

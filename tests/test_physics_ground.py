@@ -1,0 +1,78 @@
+"""The ground reflects the sky the view rays see, at every sun elevation down to −10°.
+
+The check is internal: a ground pixel seen from 6 cm above Lambertian ground is T_view·(α/π)·(E_direct +
+E_sky), and E_sky is the cosine-weighted integral of the reference's own sky radiance over the upper
+hemisphere, computed here with a rule of this test's own (not physics/skylight.py's). Before the
+ground took its sky irradiance from the sky (physics/skylight.py) it came from the multiple-scattering
+grid's coarse sun nodes, linearly in μ_s, and this check failed by 4 % at +2°, 30 % at 0° and −2°
+and 4.5× at −5° (measured on this grid)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from nauscat.physics import Atmosphere, multiple, reference, skylight, truth
+
+TEST = multiple.Resolution(radii=9, sun=16, zenith=5, azimuth=3, intervals=4, nodes=3, l_max=4, gather_l=9,
+                           gather_zenith=6, gather_azimuth=7, view_intervals=3, view_nodes=3)
+
+
+@pytest.fixture(scope="module")
+def earth():
+    a = Atmosphere.earth()
+    pre = truth.precompute(a, None, TEST)
+    truth.ground_skylight(a, pre)
+    return a, pre
+
+
+def _hemisphere(a, pre, origin, sun, n_u, n_phi):
+    """Σ w·L·μ over the upper hemisphere: μ = u² × the azimuth from the sun φ = πv², mirrored."""
+    x, w = np.polynomial.legendre.leggauss(n_u)
+    u, wu = (x + 1) / 2, w / 2
+    xv, wv = np.polynomial.legendre.leggauss(n_phi)
+    v, wv = (xv + 1) / 2, wv / 2
+    mu, phi = np.meshgrid(u**2, math.pi * v**2, indexing="ij")
+    weight = (np.outer(2 * u * wu, 2 * math.pi * v * wv) * 2 * mu).ravel()
+    s = np.sqrt(1 - mu**2)
+    dirs = np.stack([s * np.cos(phi), s * np.sin(phi), mu], axis=-1).reshape(-1, 3)
+    return weight @ truth.radiance(a, origin, dirs, sun, precomputed=pre).radiance
+
+
+@pytest.mark.parametrize("elevation", [10, 2, 0, -2, -5, -8])
+def test_the_ground_pixel_is_the_hemisphere_integral_of_the_references_own_sky(earth, elevation):
+    a, pre = earth
+    origin = np.array([0.0, 0.0, a.planet_radius + 1e-6 * a.thickness])
+    el = math.radians(elevation)
+    sun = np.array([math.cos(el), 0.0, math.sin(el)])
+    down = np.array([[0.3, 0.0, -1.0]])  # lands 2 cm away: the same sun elevation
+    pixel = truth.radiance(a, origin, down, sun, precomputed=pre).radiance[0]
+    e_sky = _hemisphere(a, pre, origin, sun, 20, 24)
+    e_sky_fine = _hemisphere(a, pre, origin, sun, 40, 48)
+    t_sun = np.exp(-reference.optical_depth(a, a.planet_radius, math.sin(el))) if el > 0 else 0.0
+    direct = a.sun_irradiance * t_sun * max(math.sin(el), 0.0)
+    t_view = reference.transmittance(a, origin, down)[0]
+    expected = t_view * a.ground_albedo / math.pi * (e_sky_fine + direct)
+    # tolerance: this test's quadrature (its two rules' difference) and the reference's own stated
+    # numerical error of its sky irradiance (physics/skylight.py: its rule against a coarser one and
+    # its interpolation over the sun's elevation), nothing else
+    *_, numerical = pre.skylight.at(np.array([math.sin(el)]))
+    tol = t_view * a.ground_albedo / math.pi * (np.abs(e_sky - e_sky_fine) + numerical[0])
+    assert np.all(np.abs(pixel - expected) <= tol), (pixel / expected - 1, tol / expected)
+    assert np.all(tol <= 0.03 * expected)  # the check has teeth: the old ground was 4 % to 4.5× off
+
+
+def test_the_hemisphere_rule_integrates_the_cosine_and_the_forward_peak():
+    # ∫ μ dω = π; and the Cornette–Shanks peak (g = 0.99, its 0.6° core) to 0.2 % at the sun's
+    # elevations the twilight needs, against a rule of 64 nodes
+    for g in (0.8, 0.99):
+        for elevation in (10.0, 2.0, -2.0):
+            el = math.radians(elevation)
+            sun = np.array([math.cos(el), 0.0, math.sin(el)])
+            vals = []
+            for n in (skylight.RULE, 64):
+                d, w = skylight.hemisphere_rule(el, g, n)
+                assert w.sum() == pytest.approx(math.pi, rel=5e-4)
+                vals.append(w @ ((1 - g * g) / (1 + g * g - 2 * g * (d @ sun)) ** 1.5 / (4 * math.pi)))
+            assert vals[0] == pytest.approx(vals[1], rel=2e-3), (g, elevation)
