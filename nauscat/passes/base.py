@@ -10,6 +10,8 @@ Three sides, as in Falcor's RenderPass:
 """
 from __future__ import annotations
 
+import os
+
 from ..project import model as m
 
 OUTPUT = "output"
@@ -135,13 +137,25 @@ class ScenePass(PassClass):
         out = [(item, materials.for_object(run.pass_, item.material, maps))
                for scene_name in run.pass_.scenes for item in rt.resources.scene(scene_name)]
         if not out:
-            missing = [(rel, loc) for name in run.pass_.scenes
-                       for rel, loc in getattr(rt.project.scenes.get(name), "missing", ())]
-            if missing:
-                from ..errors import LoadError
-
-                rel, loc = missing[0]
-                raise LoadError(f"pass '{run.pass_.full_name}' has nothing to draw: its scenes' only model file(s) "
-                                f"({', '.join(r for r, _ in missing)}) could not be read, so the image would be empty; "
-                                "supply the model (or --allow-outside its folder)", loc)
+            check_something_drawn(rt.project, run.pass_)
         return out
+
+
+def check_something_drawn(project: m.Project, p: m.Pass) -> None:
+    """A scene pass that draws nothing because its scenes' models were skipped (missing, unreadable) or
+    gave no triangles is refused, located, --lenient too: a run that would end in an image of the clear
+    colour alone does not report success. A pass whose scenes name no model at all is left alone."""
+    from ..errors import LoadError
+
+    scenes = [project.scenes.get(name) for name in p.scenes]
+    missing = [(rel, loc) for s in scenes if s for rel, loc in s.missing]
+    if missing:
+        rel, loc = missing[0]
+        raise LoadError(f"pass '{p.full_name}' has nothing to draw: its scenes' only model file(s) "
+                        f"({', '.join(r for r, _ in missing)}) could not be read, so the image would be empty; "
+                        "supply the model (or --allow-outside its folder)", loc)
+    files = [f for s in scenes if s for f in s.files]
+    if files:
+        raise LoadError(f"pass '{p.full_name}' has nothing to draw: its scenes' model file(s) "
+                        f"({', '.join(os.path.basename(f.path) for f in files)}) hold no triangles nauscat draws "
+                        "(see the warnings), so the image would be empty", files[0].loc)

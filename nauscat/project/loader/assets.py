@@ -294,7 +294,18 @@ def load_scene(ctx: Context, c: Node) -> m.Scene | None:
     for child in c.children:
         if child.tag in handlers:
             handlers[child.tag](child)
+    check_not_emptied(ctx, scene, c)
     return scene
+
+
+def check_not_emptied(ctx: Context, scene: m.Scene, node: Node) -> None:
+    """A scene whose every model was skipped (missing, a format not read, a folder of none) would draw
+    nothing: an error (--lenient: a warning), at the scene; a pass drawing only such scenes is refused
+    when it runs (passes/base.py), --lenient too, so no run ends in an empty image that says success."""
+    if scene.missing and not (scene.files or scene.geometries or scene.terrains or scene.buffers):
+        names = ", ".join(f"'{rel}'" for rel, _ in scene.missing)
+        ctx.err(f"scene '{scene.name}' has nothing to draw: every model it names was skipped ({names})",
+                node.loc, demotable=True)
 
 
 def _add_geometry(ctx: Context, scene: m.Scene, node: Node) -> None:
@@ -327,7 +338,7 @@ def _scene_folder(ctx: Context, scene: m.Scene, node: Node) -> None:
     except OSError as exc:
         ctx.err(f"cannot list the model folder {folder}: {exc.strerror}", node.attr_loc("name"))
         return
-    skipped = []
+    skipped, read = [], 0
     for entry in entries:
         path = os.path.join(folder, entry)
         if reader_of(path) is None:
@@ -340,7 +351,13 @@ def _scene_folder(ctx: Context, scene: m.Scene, node: Node) -> None:
             continue
         ctx.check_inside(path, os.path.join(node.get("name", ""), entry), node, "name", "model file")
         scene.files.append(m.ModelFile(path, node.attr_loc("name")))
-    if skipped:
+        read += 1
+    if skipped and not read:
+        ctx.err(f"model folder {folder} holds no model nauscat reads: its {len(skipped)} file(s) (e.g. "
+                f"'{skipped[0]}') are skipped; nauscat reads: {', '.join(SUPPORTED_FORMATS)}", node.attr_loc("name"),
+                demotable=True)
+        scene.missing.append((node.get("name", ""), node.attr_loc("name")))
+    elif skipped:
         ctx.warn(f"model folder {folder}: {len(skipped)} file(s) that are not models are skipped (e.g. "
                  f"'{skipped[0]}'); nauscat reads: {', '.join(SUPPORTED_FORMATS)}", node.attr_loc("name"))
 
