@@ -432,10 +432,10 @@ def test_corpus_geometry_shader_multiple_viewports(tmp_path, runtime_factory, gl
 
 
 @needs_corpus
-def test_corpus_geometry_with_adjacency_is_refused_for_its_model():
-    """Its model is Nau3D's binary sponza.nbo, not in the corpus and not a format nauscat reads; its
-    shader draws contours in tests/test_scripts.py::test_the_corpus_contour_shader_..."""
-    with pytest.raises(nauscat.LoadError, match=r"sponza\.nbo' is a format nauscat does not read \('\.nbo'\)"):
+def test_corpus_geometry_with_adjacency_is_refused_for_its_missing_model():
+    """Its model is Nau3D's binary sponza.nbo, which nauscat reads (test_nbo.py) but which Nau3D's
+    repository lacks; its shader draws contours in tests/test_scripts.py::test_the_corpus_contour_shader_..."""
+    with pytest.raises(nauscat.LoadError, match=r"model file not found: '.*sponza\.nbo'"):
         nauscat.load(str(CORPUS / "geometry with adjacency" / "geomAdj.xml"), allow_outside=[str(MODELS)])
 
 

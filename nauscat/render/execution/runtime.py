@@ -148,6 +148,7 @@ class Runtime:
         self.renderer_values = dict(project.registry["RENDERER"].defaults())
         self.renderer_values.update(project.user_values.get("RENDERER", {}))
         self.pass_values = {p.full_name: dict(p.values) for pl in project.pipelines for p in pl.passes}
+        self.viewports = {n: dict(vp.values) for n, vp in project.viewports.items()}
         self.dc = DrawContext()
         self.dc.runtime = self
         self.output = self._make_output()
@@ -478,18 +479,18 @@ class Runtime:
             return {"ORIGIN": (0.0, 0.0), "SIZE": (1.0, 1.0), "ABSOLUTE_ORIGIN": (0.0, 0.0),
                     "ABSOLUTE_SIZE": (float(W), float(H)), "RATIO": 0.0, "ABSOLUTE_RATIO": W / H, "FULL": True,
                     "CLEAR_COLOR": (0.0, 0.0, 0.0, 0.0)}
-        vp = self.project.viewports[name]
-        out = dict(vp.values)
-        ox, oy = vp.values["ORIGIN"]
-        sw, sh = vp.values["SIZE"]
-        if vp.values["FULL"]:
+        values = self.viewports[name]  # the runtime's copy: scripts set it (VIEWPORT)
+        out = dict(values)
+        ox, oy = values["ORIGIN"]
+        sw, sh = values["SIZE"]
+        if values["FULL"]:
             ox, oy, sw, sh = 0.0, 0.0, 1.0, 1.0
         ax = ox * W if ox < 1 else ox  # Nau3D: origin below 1 is a fraction of the window
         ay = oy * H if oy < 1 else oy
         aw = sw * W if sw <= 1 else sw  # size up to 1 is a fraction
         ah = sh * H if sh <= 1 else sh
-        if vp.values["RATIO"] > 0:
-            ah = aw / vp.values["RATIO"]
+        if values["RATIO"] > 0:
+            ah = aw / values["RATIO"]
         aw, ah = max(1.0, round(aw)), max(1.0, round(ah))
         out.update({"ABSOLUTE_ORIGIN": (float(round(ax)), float(round(ay))), "ABSOLUTE_SIZE": (aw, ah),
                     "ABSOLUTE_RATIO": aw / ah})

@@ -15,7 +15,9 @@ from typing import Any
 
 from ...errors import Location, NauscatError
 from ...project import model as m
+from . import objects
 
+SCRIPTABLE = ("RENDERER", "CAMERA", "LIGHT", "PASS") + objects.TYPES
 MAX_WHILE = 10000  # a RUN_WHILE test that never says False is a bug, not a long render
 
 
@@ -37,13 +39,16 @@ class ScriptAPI:
     def _target(self, type_name: str, context: str, component: str, index: int):
         rt = self.rt
         registry = rt.project.registry
-        if type_name not in ("RENDERER", "CAMERA", "LIGHT", "PASS"):
-            raise NauscatError(f"getAttr/setAttr: type '{type_name}' is not scriptable; valid: RENDERER, CAMERA, "
-                               "LIGHT, PASS")
+        if type_name not in SCRIPTABLE:
+            why = " (a Nau3D type nauscat's scripts do not reach)" if type_name in objects.NOT_SCRIPTABLE else ""
+            raise NauscatError(f"getAttr/setAttr: type '{type_name}' is not scriptable{why}; valid: "
+                               f"{', '.join(SCRIPTABLE)}")
         if component not in registry[type_name]:
             raise NauscatError(f"getAttr/setAttr: {type_name} has no attribute '{component}'; valid: "
                                f"{', '.join(registry[type_name].defs)}")
         p = self.current_pass
+        if type_name in objects.TYPES:
+            return objects.target(rt, type_name, context, component, index, p)
         if type_name == "RENDERER":
             return rt.renderer_values, registry[type_name][component]
         if type_name == "CAMERA":
