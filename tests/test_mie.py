@@ -4,7 +4,8 @@ Two kinds of checks. Analytic ones need nothing but numpy: the small-particle ex
 Huffman §5.2; Wiscombe 1979, NCAR/TN-140, whose expansion of a_1, b_1, a_2 gives the next orders used
 here), geometric optics at large x, energy conservation, published tabulated values, and the
 internal pieces (continued fraction, chunking) against brute force. The comparisons with miepython
-(installed by the test extra) import it in those tests only, and are skipped without it.
+(the optional `mie` extra: pip install .[mie]) import it in those tests only and are skipped, with that
+reason, without it.
 
 Accuracy measured while writing these tests (bench/mie_speed.py keeps the numbers): against a 40-digit
 mpmath evaluation of the same series, this module's Q_ext, Q_sca and g are within ~1e-13 (6e-13 at
@@ -327,7 +328,7 @@ def _miepython_tolerance(x, m):
 
 @pytest.mark.parametrize("m", [1.05, 1.33, 1.5, 1.5 - 1j, 1.33 - 0.01j, 1.5 - 0.1j, 2.0 - 0.5j])
 def test_matches_miepython(m):
-    miepython = pytest.importorskip("miepython")
+    miepython = pytest.importorskip("miepython", reason="miepython is an optional cross-check (pip install nauscat[mie]); mpmath and the published values check the series without it")
     x = np.concatenate([np.geomspace(1e-3, 1e4, 36), [math.pi, 10 * math.pi, 4.493409457909064]])
     q_ext, q_sca, g = mie.efficiencies(x, m)
     ref = np.array([miepython.efficiencies_mx(m, float(xi)) for xi in x], dtype=float)  # qext qsca qback g
@@ -338,7 +339,7 @@ def test_matches_miepython(m):
 
 
 def test_coefficients_match_miepython():
-    miepython = pytest.importorskip("miepython")
+    miepython = pytest.importorskip("miepython", reason="miepython is an optional cross-check (pip install nauscat[mie]); mpmath and the published values check the series without it")
     for x, m in [(0.5, 1.33), (3.0, 1.5 - 1j), (50.0, 1.33 - 0.01j), (400.0, 1.5)]:
         a, b = mie.coefficients(x, m)
         ref_a, ref_b = miepython.coefficients(m, x)
@@ -353,7 +354,7 @@ def test_coefficients_match_miepython():
 
 
 def test_matches_miepython_for_an_array_of_indices():
-    miepython = pytest.importorskip("miepython")
+    miepython = pytest.importorskip("miepython", reason="miepython is an optional cross-check (pip install nauscat[mie]); mpmath and the published values check the series without it")
     # a water-like index that changes with wavelength, one sphere size: m and x both vary
     m = np.array([1.331 - 1e-8j, 1.335 - 2e-9j, 1.343 - 1e-9j, 1.36 - 3e-8j])
     x = 2 * np.pi * 0.4 / np.array([0.7, 0.55, 0.44, 0.3])
