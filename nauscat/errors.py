@@ -134,6 +134,10 @@ class GLError(NauscatError):
     exit_code = 3
 
 
+class ScriptError(NauscatError):
+    """A user script failed; located at the script's line."""
+
+
 class ShaderError(NauscatError):
     """A shader failed to compile or link; located in the user's shader file (bad input)."""
 

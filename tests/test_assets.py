@@ -15,7 +15,7 @@ import pytest
 
 import nauscat
 from nauscat.errors import LoadError
-from nauscat.render.resources.store import random_content
+from nauscat.render.resources.textures import random_content
 from conftest import QUAD_VS
 from test_models import STL
 

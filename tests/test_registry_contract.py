@@ -339,7 +339,7 @@ def test_random_content_textures_are_filled_reproducibly(write_files, runtime_fa
     assert u.min() >= 0.0 and u.max() < 1.0 and abs(u.mean() - 0.5) < 0.012 and abs(u.var() - 1 / 12) < 0.005
     assert abs(n.mean()) < 0.04 and abs(n.std() - 1.0) < 0.03 and n.min() < -3.0 and n.max() > 3.0
     # the quad passes the texture through unchanged, and the same seed gives the same texture
-    from nauscat.render.resources.store import random_content
+    from nauscat.render.resources.textures import random_content
 
     expected = np.frombuffer(random_content("RANDOM_UNIFORM", (64, 64, 4), "f4", 0), np.float32).reshape(64, 64, 4)
     np.testing.assert_array_equal(u[::-1], expected)  # read() is top row first, texture data bottom first

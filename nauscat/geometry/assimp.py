@@ -27,8 +27,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import Diagnostic, LoadError, Location
-from .mesh import Mesh, MtlMaterial
-from .obj import _tangents
+from .mesh import Mesh, MtlMaterial, tangents
 
 DEFAULT_ASSIMP_MATERIAL = "Default"  # Nau3D's name when Assimp gives a material no name
 # Assimp's texture types and the units Nau3D binds them to
@@ -74,6 +73,15 @@ def import_bytes(path: str, data: bytes, quotable: bool = True):
                           "FOLDER to see it)")
             raise LoadError(f"cannot read model {path}: Assimp: {reason}", Location(path_override=path)) from None
     return ai, scene
+
+
+KIND = "an Assimp model"  # what this reader reads (models.py's messages)
+SWAPS_YZ = True  # whether SWAP_YZ applies (Nau3D: its Assimp loader only)
+
+
+def read_model(path, read, swap_yz, warnings, quotable, room):
+    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes."""
+    return load_assimp(path, read(path, "model"), swap_yz, warnings, quotable, room)
 
 
 def load_assimp(path: str, data: bytes, swap: bool = False, warnings: list[str] | None = None,
@@ -163,7 +171,7 @@ def _mesh(src, material_names: list[str], index: int, swap: bool) -> Mesh:
         attrs["color"] = np.asarray(colours[0], dtype=np.float32).reshape(n, 4)
     indices = np.asarray(src.indices, dtype=np.uint32).reshape(-1).copy()
     if texcoords and texcoords[0] is not None and len(indices):
-        attrs["tangent"] = _tangents(pos3, attrs["normal"].astype(np.float64),
+        attrs["tangent"] = tangents(pos3, attrs["normal"].astype(np.float64),
                                      attrs["texCoord0"].astype(np.float64), indices)
     material = material_names[src.material_index] if 0 <= src.material_index < len(material_names) \
         else DEFAULT_ASSIMP_MATERIAL

@@ -60,11 +60,11 @@ class Mesh:
             # Inverse-transpose keeps normals perpendicular under non-uniform scale; pinv
             # avoids an exception for a degenerate (zero-scale) matrix.
             nm = (np.linalg.inv(m3) if abs(det) > 1e-300 else np.linalg.pinv(m3)).T
-            attrs["normal"] = _normalize(attrs["normal"].astype(np.float64) @ nm.T).astype(np.float32)
+            attrs["normal"] = normalize(attrs["normal"].astype(np.float64) @ nm.T).astype(np.float32)
 
         if "tangent" in attrs:
             t = attrs["tangent"].astype(np.float64)
-            t[:, :3] = _normalize(t[:, :3] @ m3.T)
+            t[:, :3] = normalize(t[:, :3] @ m3.T)
             if det < 0:
                 t[:, 3] = -t[:, 3]  # a mirror flips the bitangent's handedness
             attrs["tangent"] = t.astype(np.float32)
@@ -83,7 +83,7 @@ class Mesh:
         return Mesh(self.name, self.material, self.primitive, attrs, indices)
 
 
-def _normalize(v: np.ndarray) -> np.ndarray:
+def normalize(v: np.ndarray) -> np.ndarray:
     """Row-wise unit vectors; zero rows stay zero instead of becoming NaN."""
     length = np.linalg.norm(v, axis=1, keepdims=True)
     return np.divide(v, length, out=np.zeros_like(v), where=length > 1e-30)
@@ -116,6 +116,38 @@ def smooth_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     for c in range(3):
         for k in range(3):
             acc[:, c] += np.bincount(tri[:, k], weights=cross[:, c], minlength=len(p))
-    out = _normalize(acc)
+    out = normalize(acc)
     out[~out.any(axis=1)] = (0.0, 0.0, 1.0)
     return out.astype(np.float32)
+
+
+def tangents(pos: np.ndarray, normal: np.ndarray, uv: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Per-vertex tangents (xyz) with bitangent handedness in w, from texture coordinates."""
+    tri = indices.reshape(-1, 3).astype(np.int64)
+    p0, p1, p2 = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
+    w0, w1, w2 = uv[tri[:, 0]], uv[tri[:, 1]], uv[tri[:, 2]]
+    e1, e2 = p1 - p0, p2 - p0
+    d1, d2 = w1 - w0, w2 - w0
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    inv = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-20)
+    t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv[:, None]
+    b = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv[:, None]
+    n_vert = len(pos)
+    tacc = np.zeros((n_vert, 3))
+    bacc = np.zeros((n_vert, 3))
+    for k in range(3):
+        for c in range(3):
+            tacc[:, c] += np.bincount(tri[:, k], weights=t[:, c], minlength=n_vert)
+            bacc[:, c] += np.bincount(tri[:, k], weights=b[:, c], minlength=n_vert)
+    # Gram-Schmidt against the normal so the TBN basis is orthonormal.
+    tang = tacc - normal * np.sum(normal * tacc, axis=1, keepdims=True)
+    tang = normalize(tang)
+    lost = ~tang.any(axis=1)
+    if lost.any():
+        # No usable uv gradient: any direction perpendicular to the normal will do.
+        nrm = normal[lost]
+        helper = np.where(np.abs(nrm[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+        tang[lost] = normalize(np.cross(helper, nrm))
+        tang[lost & ~tang.any(axis=1)] = (1.0, 0.0, 0.0)
+    hand = np.where(np.sum(np.cross(normal, tang) * bacc, axis=1) < 0.0, -1.0, 1.0)
+    return np.hstack([tang, hand[:, None]]).astype(np.float32)

@@ -3,6 +3,7 @@ its bytes read through the caller's `read(path, what)` (the project's access rul
 Nau3D applies it (Assimp models), and a located error naming the reader's reason when it fails."""
 from __future__ import annotations
 
+import importlib
 from typing import Callable
 
 from ..errors import Diagnostic, LoadError, Location
@@ -32,32 +33,13 @@ def load_model(path: str, read: Callable[[str, str], bytes], swap_yz: bool = Fal
 
 def _load(path, read, swap_yz, warnings, quotable, room):
     kind = reader_of(path)
-    if kind == "obj":
-        from .obj import load_obj
-
-        if swap_yz and warnings is not None:
-            warnings.append(str(Diagnostic("warning", "SWAP_YZ has no effect on an OBJ model (Nau3D applies it in "
-                                           "its Assimp loader only)", Location(path_override=path))))
-        return load_obj(path, warnings=warnings, reader=read)
-    if kind == "ogre":
-        from .ogre import load_ogre_xml
-
-        if swap_yz and warnings is not None:
-            warnings.append(str(Diagnostic("warning", "SWAP_YZ has no effect on an Ogre mesh (Nau3D applies it in "
-                                           "its Assimp loader only)", Location(path_override=path))))
-        return load_ogre_xml(path, read(path, "model"), warnings)
-    if kind == "nbo":
-        from .nbo import load_nbo
-
-        if swap_yz and warnings is not None:
-            warnings.append(str(Diagnostic("warning", "SWAP_YZ has no effect on an .nbo model (Nau3D applies it in "
-                                           "its Assimp loader only)", Location(path_override=path))))
-        return load_nbo(path, read(path, "model"), warnings, room)
-    if kind == "assimp":
-        from .assimp import load_assimp
-
-        return load_assimp(path, read(path, "model"), swap_yz, warnings, quotable, room)
-    ext = model_extension(path)
-    why = REFUSED_FORMATS.get(ext, "an unknown format")
-    raise LoadError(f"model {path}: '{ext or 'no extension'}' is {why}; nauscat reads: {', '.join(SUPPORTED_FORMATS)}",
-                    Location(path_override=path))
+    if kind is None:
+        ext = model_extension(path)
+        why = REFUSED_FORMATS.get(ext, "an unknown format")
+        raise LoadError(f"model {path}: '{ext or 'no extension'}' is {why}; nauscat reads: "
+                        f"{', '.join(SUPPORTED_FORMATS)}", Location(path_override=path))
+    reader = importlib.import_module(f"{__package__}.{kind}")  # imported when a model needs it
+    if swap_yz and not reader.SWAPS_YZ and warnings is not None:
+        warnings.append(str(Diagnostic("warning", f"SWAP_YZ has no effect on {reader.KIND} (Nau3D applies it in "
+                                       "its Assimp loader only)", Location(path_override=path))))
+    return reader.read_model(path, read, swap_yz, warnings, quotable, room)

@@ -92,6 +92,15 @@ class Reader:
         return text.decode("utf-8", errors="replace")
 
 
+KIND = "an .nbo model"  # what this reader reads (models.py's messages)
+SWAPS_YZ = False  # whether SWAP_YZ applies (Nau3D: its Assimp loader only)
+
+
+def read_model(path, read, swap_yz, warnings, quotable, room):
+    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes."""
+    return load_nbo(path, read(path, "model"), warnings, room)
+
+
 def load_nbo(path: str, data: bytes, warnings: list[str] | None = None,
              room: Callable[[int, str], None] | None = None) -> tuple[list[Mesh], dict[str, MtlMaterial]]:
     """(meshes, materials by name) of the `.nbo` file `path` whose bytes are `data` (read through the

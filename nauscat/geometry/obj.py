@@ -15,7 +15,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import Diagnostic, LoadError, Location
-from .mesh import Mesh, MtlMaterial, _normalize
+from .mesh import Mesh, MtlMaterial, normalize, tangents
 
 DEFAULT_OBJ_MATERIAL = "DefaultOBJMaterial"  # Nau3D's name for faces before any usemtl
 
@@ -153,6 +153,15 @@ def _parse_mtl(path: str, text: str, materials: dict[str, MtlMaterial], warn: _W
 
 
 # --------------------------------------------------------------------------- OBJ
+
+KIND = "an OBJ model"  # what this reader reads (models.py's messages)
+SWAPS_YZ = False  # whether SWAP_YZ applies (Nau3D: its Assimp loader only)
+
+
+def read_model(path, read, swap_yz, warnings, quotable, room):
+    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes."""
+    return load_obj(path, warnings=warnings, reader=read)
+
 
 def load_obj(path: str, unitize: bool = False, warnings: list[str] | None = None,
              reader: Callable[[str, str], bytes] | None = None) -> tuple[list[Mesh], dict[str, MtlMaterial]]:
@@ -388,7 +397,7 @@ class _ObjParser:
         tri = np.stack([base, base + local, base + local + 1], axis=1)  # corner ids
 
         smooth = self._smooth_normals(P, cv, cv[tri], tri_face, counts) if (cn < 0).any() else None
-        N = _normalize(N)
+        N = normalize(N)
         N_pad = np.vstack([N, np.zeros((1, 3))])  # index -1 picks the zero row
         TC_pad = np.vstack([TC, np.zeros((1, 2))])
 
@@ -433,7 +442,7 @@ class _ObjParser:
         for c in range(3):
             face_vec = np.bincount(tri_face, weights=cross[:, c], minlength=n_faces)
             acc[:, c] = np.bincount(cv, weights=face_vec[corner_face], minlength=len(P))
-        out = _normalize(acc)
+        out = normalize(acc)
         out[~out.any(axis=1)] = (0.0, 0.0, 1.0)  # only degenerate faces: any unit vector
         return out
 
@@ -465,40 +474,8 @@ class _ObjParser:
         attrs = {"position": pos, "normal": normal.astype(np.float32),
                  "texCoord0": TC_pad[tt].astype(np.float32)}
         if (tt >= 0).any():
-            attrs["tangent"] = _tangents(P[vv], normal, TC_pad[tt], indices)
+            attrs["tangent"] = tangents(P[vv], normal, TC_pad[tt], indices)
         return Mesh(name, name, "TRIANGLES", attrs, indices)
-
-
-def _tangents(pos: np.ndarray, normal: np.ndarray, uv: np.ndarray, indices: np.ndarray) -> np.ndarray:
-    """Per-vertex tangents (xyz) with bitangent handedness in w, from texture coordinates."""
-    tri = indices.reshape(-1, 3).astype(np.int64)
-    p0, p1, p2 = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
-    w0, w1, w2 = uv[tri[:, 0]], uv[tri[:, 1]], uv[tri[:, 2]]
-    e1, e2 = p1 - p0, p2 - p0
-    d1, d2 = w1 - w0, w2 - w0
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    inv = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-20)
-    t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv[:, None]
-    b = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv[:, None]
-    n_vert = len(pos)
-    tacc = np.zeros((n_vert, 3))
-    bacc = np.zeros((n_vert, 3))
-    for k in range(3):
-        for c in range(3):
-            tacc[:, c] += np.bincount(tri[:, k], weights=t[:, c], minlength=n_vert)
-            bacc[:, c] += np.bincount(tri[:, k], weights=b[:, c], minlength=n_vert)
-    # Gram-Schmidt against the normal so the TBN basis is orthonormal.
-    tang = tacc - normal * np.sum(normal * tacc, axis=1, keepdims=True)
-    tang = _normalize(tang)
-    lost = ~tang.any(axis=1)
-    if lost.any():
-        # No usable uv gradient: any direction perpendicular to the normal will do.
-        nrm = normal[lost]
-        helper = np.where(np.abs(nrm[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-        tang[lost] = _normalize(np.cross(helper, nrm))
-        tang[lost & ~tang.any(axis=1)] = (1.0, 0.0, 0.0)
-    hand = np.where(np.sum(np.cross(normal, tang) * bacc, axis=1) < 0.0, -1.0, 1.0)
-    return np.hstack([tang, hand[:, None]]).astype(np.float32)
 
 
 # --------------------------------------------------------------------------- unitize

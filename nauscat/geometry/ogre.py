@@ -29,8 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import Diagnostic, LoadError, Location
-from .mesh import Mesh, MtlMaterial, smooth_normals
-from .obj import _tangents
+from .mesh import Mesh, MtlMaterial, smooth_normals, tangents
 
 DEFAULT_OGRE_MATERIAL = "Default Ogre Material"
 OPERATIONS = ("triangle_list", "triangle_strip", "triangle_fan")
@@ -217,13 +216,22 @@ class _Reader:
         if "tangent" in attrs:
             out["tangent"] = attrs["tangent"][order].astype(np.float32)
         elif uv is not None:
-            out["tangent"] = _tangents(p, out["normal"].astype(np.float64), out["texCoord0"].astype(np.float64),
+            out["tangent"] = tangents(p, out["normal"].astype(np.float64), out["texCoord0"].astype(np.float64),
                                        indices)
         if "color" in attrs:
             out["color"] = attrs["color"][order].astype(np.float32)
         for key in sorted(k for k in attrs if k.startswith("texCoord") and k != "texCoord0"):
             out[key] = attrs[key][order].astype(np.float32)
         return Mesh(name, material, "TRIANGLES", out, indices)
+
+
+KIND = "an Ogre mesh"  # what this reader reads (models.py's messages)
+SWAPS_YZ = False  # whether SWAP_YZ applies (Nau3D: its Assimp loader only)
+
+
+def read_model(path, read, swap_yz, warnings, quotable, room):
+    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes."""
+    return load_ogre_xml(path, read(path, "model"), warnings)
 
 
 def load_ogre_xml(path: str, data: bytes, warnings: list[str] | None = None

@@ -32,7 +32,7 @@ from ..gl.glstate import StateCache, colour_mask, depth_clamp
 from ..resources import textures
 from .materials import Materials
 from ..resources.store import Resources, Target
-from .transforms import CameraMatrices
+from .transforms import IDENTITY_MATRICES, CameraMatrices
 from .uniforms import DrawContext
 
 
@@ -360,7 +360,7 @@ class Runtime:
             dc.matrices = self._matrices(dc.camera, vp_values["ABSOLUTE_RATIO"])
         else:
             dc.camera = None
-            dc.matrices = _IDENTITY_MATRICES
+            dc.matrices = IDENTITY_MATRICES
         items, by_distance = self._items_and_order(run)
         if by_distance and dc.camera is not None:
             items = drawing.depth_sorted(items, dc.matrices.position[:3])
@@ -567,16 +567,3 @@ class Runtime:
 
     def __exit__(self, *exc):
         self.release()
-
-
-class _Identity:
-    view = projection = projection_view = view_inverse = projection_inverse = np.eye(4)
-    ts05_pvm = np.eye(4)
-    position = np.array([0.0, 0.0, 0.0, 1.0])
-    view_dir = np.array([0.0, 0.0, -1.0, 0.0])
-    up = np.array([0.0, 1.0, 0.0, 0.0])
-    right = np.array([1.0, 0.0, 0.0, 0.0])
-    view_normal = np.eye(3)
-
-
-_IDENTITY_MATRICES = _Identity()

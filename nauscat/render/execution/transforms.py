@@ -127,3 +127,18 @@ class CameraMatrices:
         """What the matrices depend on: equal keys give equal matrices (cache key)."""
         return (aspect, values["TYPE"], values["POSITION"], values["VIEW"], values["UP"], values["FOV"],
                 values["NEAR"], values["FAR"], values["LEFT"], values["RIGHT"], values["BOTTOM"], values["TOP"])
+
+
+class Identity:
+    """The matrices of a pass without a camera: every one the identity."""
+
+    view = projection = projection_view = view_inverse = projection_inverse = np.eye(4)
+    ts05_pvm = np.eye(4)
+    position = np.array([0.0, 0.0, 0.0, 1.0])
+    view_dir = np.array([0.0, 0.0, -1.0, 0.0])
+    up = np.array([0.0, 1.0, 0.0, 0.0])
+    right = np.array([1.0, 0.0, 0.0, 0.0])
+    view_normal = np.eye(3)
+
+
+IDENTITY_MATRICES = Identity()

@@ -357,12 +357,12 @@ class GPUData:
         p = run.pass_
         material, prog, bindings, textures, extra = self.job(run)
         dc = rt.dc
-        from ..execution.runtime import _IDENTITY_MATRICES
+        from ..execution.transforms import IDENTITY_MATRICES
 
         dc.pass_, dc.pass_values, dc.material = p, run.values, material
         dc.viewport = rt.viewport_values(None)
         dc.camera = rt.cameras[p.camera] if p.camera else None
-        dc.matrices = rt.camera_matrices(p.camera, dc.viewport) if p.camera else _IDENTITY_MATRICES
+        dc.matrices = rt.camera_matrices(p.camera, dc.viewport) if p.camera else IDENTITY_MATRICES
         dc.lights = [rt.lights[n] for n in p.lights]
         dc.render_target = None
         dc.model, dc.model_normal = np.eye(4), np.eye(3)

@@ -14,7 +14,7 @@ from ...geometry.adjacency import with_adjacency
 from ...project import model as m
 from . import shaders as glsl
 from .glslpp import check_expansion
-from .formats import NUMPY_DTYPES, colour_format
+from .formats import colour_format
 from . import textures
 from ..gl.glstate import COMPARE
 from ..execution.materials import Materials
@@ -379,26 +379,3 @@ class Resources:
             tex.release()
         self.vaos.clear(); self.programs.clear(); self.samplers.clear(); self.vbos.clear()
         self.targets.clear(); self.textures.clear(); self.scene_items.clear()
-
-
-def random_content(content: str, shape: tuple[int, int, int], dtype: str, seed: int) -> bytes | None:
-    """A texture's CONTENT: None (zeros) for NONE; RANDOM_UNIFORM fills every component uniformly
-    over [0, 1) for float and normalised formats and over the whole range for integer ones;
-    RANDOM_NORMAL draws from the standard normal (normalised formats: clamped into [0, 1]). Numpy's
-    PCG64 seeded with the texture's SEED (0): the same project gives the same texture everywhere."""
-    if content == "NONE":
-        return None
-    rng = np.random.default_rng(seed)
-    np_dtype = NUMPY_DTYPES[dtype]
-    if content == "RANDOM_NORMAL":
-        values = rng.standard_normal(shape)
-    else:
-        values = rng.random(shape)
-    if dtype in ("f2", "f4"):
-        return values.astype(np_dtype).tobytes()
-    info = np.iinfo(np_dtype)
-    if dtype in ("f1", "nu2"):  # normalised: [0, 1] onto the integer range
-        return (np.clip(values, 0.0, 1.0) * info.max + 0.5).astype(np_dtype).tobytes()
-    if content == "RANDOM_NORMAL":
-        return np.clip(np.rint(values), info.min, info.max).astype(np_dtype).tobytes()
-    return rng.integers(info.min, info.max, size=shape, endpoint=True, dtype=np_dtype).tobytes()

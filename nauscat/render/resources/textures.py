@@ -127,8 +127,6 @@ def cube_texture(res, tdef: m.TextureDef):
 def empty_texture(res, tdef: m.TextureDef):
     """WIDTH x HEIGHT in its INTERNAL_FORMAT: 2D, 3D when DEPTH > 1, an array when LAYERS > 1; zero or
     filled as CONTENT says over every texel (slices and layers included)."""
-    from .store import random_content
-
     v = tdef.values
     comps, dtype = colour_format(v["INTERNAL_FORMAT"])
     w, h, depth, layers = v["WIDTH"], v["HEIGHT"], v["DEPTH"], v["LAYERS"]
@@ -357,3 +355,26 @@ def layered_target(res, rt: m.RenderTargetDef, w: int, h: int):
         if status != GL_FRAMEBUFFER_COMPLETE:
             raise GLError(f"layered render target '{rt.name}' is incomplete (status 0x{status:04X})", rt.loc)
     return colours, depth, fbo
+
+
+def random_content(content: str, shape: tuple[int, int, int], dtype: str, seed: int) -> bytes | None:
+    """A texture's CONTENT: None (zeros) for NONE; RANDOM_UNIFORM fills every component uniformly
+    over [0, 1) for float and normalised formats and over the whole range for integer ones;
+    RANDOM_NORMAL draws from the standard normal (normalised formats: clamped into [0, 1]). Numpy's
+    PCG64 seeded with the texture's SEED (0): the same project gives the same texture everywhere."""
+    if content == "NONE":
+        return None
+    rng = np.random.default_rng(seed)
+    np_dtype = NUMPY_DTYPES[dtype]
+    if content == "RANDOM_NORMAL":
+        values = rng.standard_normal(shape)
+    else:
+        values = rng.random(shape)
+    if dtype in ("f2", "f4"):
+        return values.astype(np_dtype).tobytes()
+    info = np.iinfo(np_dtype)
+    if dtype in ("f1", "nu2"):  # normalised: [0, 1] onto the integer range
+        return (np.clip(values, 0.0, 1.0) * info.max + 0.5).astype(np_dtype).tobytes()
+    if content == "RANDOM_NORMAL":
+        return np.clip(np.rint(values), info.min, info.max).astype(np_dtype).tobytes()
+    return rng.integers(info.min, info.max, size=shape, endpoint=True, dtype=np_dtype).tobytes()

@@ -33,7 +33,7 @@ import re
 import time
 from typing import Callable
 
-from ...errors import Location, NauscatError, display_path
+from ...errors import Location, NauscatError, ScriptError, display_path
 from ...project import model as m
 
 MAX_MEMORY = 64 << 20  # bytes for the whole Lua state: Nau3D's scripts use kilobytes
@@ -484,8 +484,6 @@ def _no_attributes(obj, name, is_setting):
 
 
 def _script_error(message: str, loc):
-    from .scripts import ScriptError
-
     return ScriptError(message, loc)
 
 

@@ -13,16 +13,12 @@ import types
 import traceback
 from typing import Any
 
-from ...errors import Location, NauscatError
+from ...errors import Location, NauscatError, ScriptError
 from ...project import model as m
 from . import objects
 
 SCRIPTABLE = ("RENDERER", "CAMERA", "LIGHT", "PASS") + objects.TYPES
 MAX_WHILE = 10000  # a RUN_WHILE test that never says False is a bug, not a long render
-
-
-class ScriptError(NauscatError):
-    """A user script failed; located at the script's line."""
 
 
 class ScriptAPI:
