@@ -363,12 +363,10 @@ def test_a_time_sensor_moves_a_scene_through_an_interpolator(write_files, runtim
 
 
 @pytest.mark.parametrize("edit, message", [
-    (('class="TimeSensor"', 'class="ProximitySensor"'), "class 'ProximitySensor' is not supported"),
-    (("cycleInterval value=4", "cicleInterval value=4"), "unknown tag <cicleInterval> in <sensor>"),
+    (('class="TimeSensor"', 'class="VisibilitySensor"'), "class 'VisibilitySensor' is not supported"),
     (('eventIn="SET_POSITION"', 'eventIn="ANIMATE"'), "INTERPOLATOR_POSITION -> ANIMATE is not supported"),
     (('receiver="Mover"', 'receiver="Nowhere"'), "receiver 'Nowhere' is no scene"),
-    (("<cycleInterval value=4 />", "<cycleInterval value=0 />"), "cycleInterval must be more than 0"),
-])
+])  # a misspelled field and a cycle of 0, which Nau3D accepts, are warnings (tests/test_events.py)
 def test_animation_nauscat_does_not_run_is_refused_located(write_files, edit, message):
     root = write_files({"p.xml": ANIMATION_XML.replace("LOOP", "1").replace(*edit)})
     with pytest.raises(nauscat.LoadError) as info:

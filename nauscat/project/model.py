@@ -373,6 +373,18 @@ class TimeSensor:
 
 
 @dataclass(frozen=True)
+class ProximitySensor:
+    """`<sensor class="ProximitySensor">`: ENTER_TIME when a position it is sent (PROXIMITY) comes
+    within the box `size` centred on `center`, EXIT_TIME when it leaves (§4.7)."""
+
+    name: str
+    enabled: bool
+    center: tuple[float, float, float]
+    size: tuple[float, float, float]
+    loc: Location
+
+
+@dataclass(frozen=True)
 class Interpolator:
     """`<interpolator class="PositionInterpolator">`: vec4 key frames, linear between keys."""
 
@@ -397,7 +409,7 @@ class Route:
 class Animation:
     """A project's sensors, interpolators and routes (Nau3D's events), the parts nauscat runs."""
 
-    sensors: tuple[TimeSensor, ...] = ()
+    sensors: tuple[TimeSensor | ProximitySensor, ...] = ()
     interpolators: tuple[Interpolator, ...] = ()
     routes: tuple[Route, ...] = ()
 

@@ -12,6 +12,7 @@ from .. import model as m
 from ..registry import DATA_TYPES, USER_DATA_TYPES, AttrDef
 from ..xmlread import Node
 from .context import Context, suggest, valid
+from .events import load_animation
 from .libraries import load_mlib
 from .paths import resolve_path
 
@@ -61,7 +62,7 @@ def load_assets(ctx: Context, assets: Node):
         for c in ctx.items(section, "camera", check=False):
             cam = load_camera(ctx, c)
             ctx.define(cameras, cam.name, cam, c, "camera")
-    load_animation(ctx, sections, scenes)
+    load_animation(ctx, sections, scenes, cameras)
     for section in sections["atomics"]:
         ctx.warn("<atomics> (GUI atomic-counter labels) is ignored", section.loc)
     for section in sections["materialLibs"]:
@@ -480,99 +481,3 @@ def load_geometry(ctx: Context, c: Node) -> m.GeometryDef | None:
             else:
                 values[p] = value
     return m.GeometryDef(obj.name, kind, c.get("material") or "__Light Grey", values, c.loc)
-
-
-# ------------------------------------------------------------------------------ events (animation)
-SENSOR_FIELDS = {"enabled": "int", "loop": "int", "secondsToStart": "float", "cycleInterval": "float"}
-# the routes nauscat runs: (sender kind, eventOut) -> (receiver kind, the eventIns it takes)
-ROUTES = {("sensor", "TIMESENSOR_FRACTION_CHANGED"): ("interpolator", ("SET_INTERPOLATOR_FRACTION",)),
-          ("interpolator", "INTERPOLATOR_POSITION"): ("scene", ("SET_POSITION", "SET_ROTATION"))}
-
-
-def load_animation(ctx: Context, sections: dict, scenes: dict) -> None:
-    """`<sensors>`, `<interpolators>`, `<routes>` (nau3d-format.md §4.7): TimeSensors feed
-    PositionInterpolators, whose values set a scene's position or rotation (its whole transform, as
-    Nau3D's scenes do). ProximitySensors, other interpolator classes, `<events>` and other routes
-    (the Ogre ANIMATE ones, ACTIVATE/DEACTIVATE, CAMERA_POSITION) are refused, located."""
-    sensors: dict[str, m.TimeSensor] = {}
-    interpolators: dict[str, m.Interpolator] = {}
-    routes: list[m.Route] = []
-    for section in sections["events"]:
-        ctx.err("<events> is not supported (nauscat runs <sensors>, <interpolators> and <routes>)", section.loc,
-                demotable=True)
-    for section in sections["sensors"]:
-        for c in ctx.items(section, "sensor"):
-            ctx.check_attrs(c, required=("name", "class"), allowed=("object",))
-            name, cls = c.get("name", ""), c.get("class", "")
-            if cls != "TimeSensor":
-                ctx.err(f"sensor '{name}': class '{cls}' is not supported; nauscat runs TimeSensor"
-                        + (" (a ProximitySensor fires when the camera enters a box)" if cls == "ProximitySensor"
-                           else ""), c.attr_loc("class"), demotable=True)
-                continue
-            got = {}
-            for f in c.children:
-                if f.tag not in SENSOR_FIELDS:
-                    ctx.unknown_child(f, c, list(SENSOR_FIELDS))
-                    continue
-                ctx.check_attrs(f, required=("value",))
-                got[f.tag] = ctx.number(f, "value", SENSOR_FIELDS[f.tag], 0)
-            sensor = m.TimeSensor(name, bool(got.get("enabled", 0)), bool(got.get("loop", 0)),
-                                  float(got.get("secondsToStart", 0.0) or 0.0),
-                                  float(got.get("cycleInterval", 0.0) or 0.0), c.loc)
-            if sensor.enabled and not sensor.cycle_interval > 0:
-                ctx.err(f"sensor '{name}': cycleInterval must be more than 0 seconds (the fraction is the time "
-                        "since the start divided by it)", c.loc, demotable=True)
-                continue
-            ctx.define(sensors, name, sensor, c, "sensor")
-    for section in sections["interpolators"]:
-        for c in ctx.items(section, "interpolator"):
-            ctx.check_attrs(c, required=("name", "class"))
-            name, cls = c.get("name", ""), c.get("class", "")
-            if cls != "PositionInterpolator":
-                ctx.err(f"interpolator '{name}': class '{cls}' is not supported; nauscat runs PositionInterpolator",
-                        c.attr_loc("class"), demotable=True)
-                continue
-            keys: dict[float, tuple] = {}
-            for frames in ctx.items(c, "keyFrames", check=False):
-                ctx.check_attrs(frames)
-                for k in ctx.items(frames, "keyFrame", check=False):
-                    ctx.check_attrs(k, required=("key",), allowed=("x", "y", "z", "w"))
-                    value = tuple(float(ctx.number(k, a, "float", 0.0) or 0.0) for a in ("x", "y", "z", "w"))
-                    keys[float(ctx.number(k, "key", "float", 0.0) or 0.0)] = value  # a repeated key: the last wins
-            if len(keys) < 2:
-                ctx.warn(f"interpolator '{name}' has {len(keys)} key frame(s): it sends nothing (values are "
-                         "interpolated between two keys)", c.loc)
-            ctx.define(interpolators, name, m.Interpolator(name, tuple(sorted(keys.items())), c.loc), c,
-                       "interpolator")
-    kinds = {"sensor": sensors, "interpolator": interpolators, "scene": scenes}
-    for section in sections["routes"]:
-        for c in ctx.items(section, "route"):
-            ctx.check_attrs(c, required=("name", "sender", "receiver", "eventOut", "eventIn"))
-            route = m.Route(c.get("name", ""), c.get("sender", ""), c.get("receiver", ""), c.get("eventOut", ""),
-                            c.get("eventIn", ""), c.loc)
-            if _check_route(ctx, c, route, kinds):
-                routes.append(route)
-    if sensors or interpolators or routes:
-        animation = m.Animation(tuple(sensors.values()), tuple(interpolators.values()), tuple(routes))
-        ctx.fixups.append(lambda project: setattr(project, "animation", animation))
-
-
-def _check_route(ctx: Context, c: Node, route: m.Route, kinds: dict) -> bool:
-    sender_kind = next((k for k, table in kinds.items() if route.sender in table and k != "scene"), None)
-    supported = "; ".join(f"{k[0]} {k[1]} -> {v[0]} {'|'.join(v[1])}" for k, v in ROUTES.items())
-    if sender_kind is None:
-        known = [n for table in (kinds["sensor"], kinds["interpolator"]) for n in table]
-        ctx.err(f"route '{route.name}': sender '{route.sender}' is no sensor or interpolator of this project "
-                f"({', '.join(known) or 'none defined'}); nauscat runs the routes {supported}", c.attr_loc("sender"),
-                demotable=True)
-        return False
-    target = ROUTES.get((sender_kind, route.event_out))
-    if target is None or route.event_in not in target[1]:
-        ctx.err(f"route '{route.name}': {sender_kind} {route.event_out} -> {route.event_in} is not supported; "
-                f"nauscat runs the routes {supported}", c.loc, demotable=True)
-        return False
-    if route.receiver not in kinds[target[0]]:
-        ctx.err(f"route '{route.name}': receiver '{route.receiver}' is no {target[0]} of this project; "
-                f"{target[0]}s: {', '.join(kinds[target[0]]) or '(none)'}", c.attr_loc("receiver"))
-        return False
-    return True

@@ -1,5 +1,7 @@
-"""Nau3D's events, run at the start of every frame (its FRAME_BEGIN): each enabled TimeSensor sends
-the fraction of its cycle, routes forward it to PositionInterpolators, whose interpolated vec4 is
+"""Nau3D's events, run at the start of every frame (its FRAME_BEGIN): a camera a route listens to sends
+CAMERA_POSITION when it has moved, to ProximitySensors (PROXIMITY), which send ENTER_TIME / EXIT_TIME
+when it enters or leaves their box, routed to sensors as ACTIVATE / DEACTIVATE; each enabled TimeSensor
+sends the fraction of its cycle, routes forward it to PositionInterpolators, whose interpolated vec4 is
 routed on to a scene as SET_POSITION (the scene's transform becomes a translation by xyz) or
 SET_ROTATION (a rotation of w degrees about xyz) — the whole scene transform is replaced, the
 objects' own transforms stay, as in Nau3D's scenes (nau3d-format.md §4.7).
@@ -7,7 +9,11 @@ objects' own transforms stay, as in Nau3D's scenes (nau3d-format.md §4.7).
 Time is the runtime's clock (`Runtime.elapsed_seconds`: the wall clock, or frame × `frame_time`
 when a run is to be repeatable). A TimeSensor fires while the time is past secondsToStart; a looping
 one starts its cycle again after cycleInterval, one that does not loop stops there and its
-receivers keep the last values they got."""
+receivers keep the last values they got. A fraction routed to a scene as ANIMATE (Ogre pose and
+skeletal animation) is reported once: nauscat draws such scenes in their bind pose.
+
+Nau3D's camera sends CAMERA_POSITION only when user input moves it, and without its position in the
+event (nau/src/nau/scene/camera.cpp: the event's data is never set); nauscat sends the position."""
 from __future__ import annotations
 
 import numpy as np
@@ -20,7 +26,12 @@ class Animator:
     def __init__(self, runtime, animation: m.Animation):
         self.rt = runtime
         self.animation = animation
-        self.sensors = {s.name: _SensorState(s) for s in animation.sensors}
+        self.sensors = {s.name: _SensorState(s) for s in animation.sensors if isinstance(s, m.TimeSensor)}
+        self.proximity = {s.name: _Proximity(s) for s in animation.sensors if isinstance(s, m.ProximitySensor)}
+        # cameras a route listens to: each sends CAMERA_POSITION when it has moved since the last frame
+        self.cameras = {r.sender: tuple(runtime.cameras[r.sender].values["POSITION"][:3])
+                        for r in animation.routes if r.event_out == "CAMERA_POSITION"}
+        self.t = 0.0
         self.interpolators = {i.name: i for i in animation.interpolators}
         self.routes: dict[tuple[str, str], list[m.Route]] = {}
         for r in animation.routes:
@@ -42,6 +53,12 @@ class Animator:
 
     def step(self, t: float) -> None:
         changed: set[str] = set()
+        self.t = t
+        for name, last in self.cameras.items():
+            position = tuple(self.rt.cameras[name].values["POSITION"][:3])
+            if position != last:  # Nau3D's camera sends it when it moves
+                self.cameras[name] = position
+                self._send(name, "CAMERA_POSITION", position, changed)
         for name, state in self.sensors.items():
             fraction = state.fraction(t)
             if fraction is not None:
@@ -68,6 +85,16 @@ class Animator:
             elif route.event_in == "SET_ROTATION":
                 self.transforms[route.receiver] = rotate(value[:3], value[3])
                 changed.add(route.receiver)
+            elif route.event_in == "PROXIMITY":
+                for event in self.proximity[route.receiver].near(value):
+                    self._send(route.receiver, event, self.t, changed)
+            elif route.event_in in ("ACTIVATE", "DEACTIVATE"):
+                target = self.sensors.get(route.receiver) or self.proximity.get(route.receiver)
+                target.switch(route.event_in == "ACTIVATE", self.t)
+            elif route.event_in == "ANIMATE":
+                self.rt.warn_once(f"route '{route.name}' sends ANIMATE (a fraction of its cycle) to scene "
+                                  f"'{route.receiver}': nauscat does not run Ogre pose or skeletal animation, so "
+                                  "the scene stays in its bind pose", route.loc)
 
     def _refresh_draw_items(self, moved: dict[int, np.ndarray]) -> None:
         """Draw items keep a normal matrix and a centre (ORDER_TYPE sorting): follow the new model."""
@@ -91,10 +118,19 @@ class _SensorState:
         self.start = sensor.seconds_to_start
         self.stop = self.start + sensor.cycle_interval
 
+    def switch(self, on: bool, t: float) -> None:
+        """ACTIVATE (the cycle starts secondsToStart from now) or DEACTIVATE."""
+        self.enabled = on
+        if on:
+            self.start = t + self.sensor.seconds_to_start
+            self.stop = self.start + self.sensor.cycle_interval
+
     def fraction(self, t: float) -> float | None:
         if not self.enabled:
             return None
         cycle = self.sensor.cycle_interval
+        if not cycle > 0:  # Nau3D divides by it; nauscat sends nothing (the loader warned)
+            return None
         if t > self.stop:
             if not self.sensor.loop:
                 self.enabled = False
@@ -105,6 +141,29 @@ class _SensorState:
         if t > self.start:
             return (t - self.start) / cycle
         return None
+
+
+class _Proximity:
+    """A ProximitySensor as Nau3D runs it: sent a position (PROXIMITY) while enabled, it says
+    ENTER_TIME when the position comes inside its box (|p - center| <= size / 2 on every axis) and
+    EXIT_TIME when it leaves."""
+
+    def __init__(self, sensor: m.ProximitySensor):
+        self.enabled = sensor.enabled
+        self.centre = np.asarray(sensor.center, float)
+        self.half = np.asarray(sensor.size, float) * 0.5
+        self.inside = False
+
+    def switch(self, on: bool, t: float) -> None:
+        self.enabled = on
+
+    def near(self, position) -> list[str]:
+        if not self.enabled:
+            return []
+        inside = bool(np.all(np.abs(self.centre - np.asarray(position[:3], float)) <= self.half))
+        event = [] if inside == self.inside else ["ENTER_TIME" if inside else "EXIT_TIME"]
+        self.inside = inside
+        return event
 
 
 def _interpolate(interpolator: m.Interpolator, fraction: float):
