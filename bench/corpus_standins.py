@@ -71,7 +71,7 @@ def stand_in_copy(corpus: Path, project: str, tmp: Path) -> Path:
             for f in (corpus.parent / "models").glob(Path(source).stem + ".*"):  # the .obj and its .mtl
                 shutil.copy(f, target.parent / (target.stem + f.suffix))
             continue
-        meshes = placed_meshes(corpus.parent / "models" / source, camera_of(src))
+        meshes = placed_meshes(corpus.parent / "models" / source, camera_of(src, corpus.parent / "models"))
         if kind == "ogre":
             target.write_text(ogre_xml(meshes))
         elif kind == "nbo":
@@ -85,11 +85,12 @@ def stand_in_copy(corpus: Path, project: str, tmp: Path) -> Path:
     return copied
 
 
-def camera_of(project_file: Path) -> tuple[np.ndarray, np.ndarray, float, float, float]:
-    """(position, view, FOV degrees, NEAR, FAR) of the first pass camera of the project's pipeline."""
+def camera_of(project_file: Path, models: Path) -> tuple[np.ndarray, np.ndarray, float, float, float]:
+    """(position, view, FOV degrees, NEAR, FAR) of the first pass camera of the project's pipeline (the
+    project loaded as the corpus bench loads it: the models folder allowed)."""
     import nauscat
 
-    project = nauscat.load(str(project_file), lenient=True)
+    project = nauscat.load(str(project_file), lenient=True, allow_outside=[str(models)])
     name = next((p.camera for p in project.pipeline.passes if p.camera), None) or next(iter(project.cameras))
     v = project.cameras[name].values
     view = np.asarray(v["VIEW"][:3], float)
