@@ -4,8 +4,9 @@ demo under Xvfb on llvmpipe) and by nauscat at the same size, compared as a scre
 
 For each project of the corpus folders given (default ../shared/nau3d-projects), in nauscat's scope
 (bench/corpus.py's list of out-of-scope features):
-  1. Nau3D: shot.sh PROJECT.xml SHOT.png 6 (cached under --cache, default /tmp/parity/nau3d: a rerun
-     only compares). Its window is the project's size (640x360 when it sets none). Exit 3 is "Nau3D
+  1. Nau3D: shot.sh PROJECT.xml SHOT.png 8 (cached under --cache, default /tmp/parity/nau3d: a rerun
+     only compares); a window of one colour (Nau3D still loading on a busy machine) is shot again after
+     30 s, then 60 s. Its window is the project's size (640x360 when it sets none). Exit 3 is "Nau3D
      itself fails", with the last line of its log before the exit.
   2. nauscat, in a child process at the shot's size (or the project's, when Nau3D failed): loaded
      without --lenient (the models folder allowed, scripts allowed, writing to a temporary folder), or,
@@ -46,6 +47,7 @@ CORPUS = Path(os.environ.get("NAUSCAT_CORPUS", ROOT.parent / "shared" / "nau3d-p
 SHARED = CORPUS.parent
 SHOT = SHARED / "nau3d-engine" / "shot.sh"
 FRAMES = 3
+SHOT_WAITS = (8, 30, 60)  # seconds of running before Nau3D's window is shot (retried while uniform)
 TIMEOUT = 180
 
 CHILD = r"""
@@ -74,7 +76,14 @@ except NauscatError as exc:
 """
 
 # project (relative to its corpus) -> (why nauscat's render differs from Nau3D's, the test that pins it)
-EXPLAINED: dict[str, tuple[str, str]] = {}
+SHRUNK = ("Nau3D leaves the sampler array tex1, which the compiler shrank to one element, unset "
+          "(GLUniform::setValues copies a one-element array from the value object's address, not its data), "
+          "so its right quarter is black where nauscat samples T1_0 (red), as the library says; nauscat warns, "
+          "located",
+          "tests/test_parity.py::test_a_sampler_array_shrunk_to_one_element_is_set_and_nau3d_differs_located")
+EXPLAINED: dict[str, tuple[str, str]] = {
+    "testArrayOfTextures - 2/testArrayOfTextures.xml": SHRUNK,
+}
 
 
 def discover(corpus: Path) -> list[Path]:
@@ -85,19 +94,30 @@ def slug(name: str, rel: str) -> str:
     return f"{name}__" + rel.replace("/", "__").replace(" ", "_")
 
 
-def nau3d_shot(project: Path, png: Path, seconds: int = 6) -> dict:
-    """Nau3D's window for the project (cached): {"ok", "png"} or {"ok": False, "line"}."""
+def uniform(png: Path) -> bool:
+    return png.exists() and len(np.unique(_png(str(png)).reshape(-1, 3), axis=0)) == 1
+
+
+def nau3d_shot(project: Path, png: Path, waits: tuple[int, ...] = SHOT_WAITS) -> dict:
+    """Nau3D's window for the project (cached): {"ok", "png", "seconds"} or {"ok": False, "line"}.
+    On a loaded machine Nau3D may not have drawn its first frame when the shot is taken (a window of
+    one colour); such a shot is taken again after a longer wait, up to the last of `waits`."""
     rc_file = Path(str(png) + ".rc")
-    if not rc_file.exists():
+    cached = rc_file.read_text().split() if rc_file.exists() else []
+    if not cached or (cached[0] == "0" and uniform(png) and int(cached[-1]) < waits[-1]):
         png.parent.mkdir(parents=True, exist_ok=True)
-        r = subprocess.run(["nice", "-n", "10", str(SHOT), str(project), str(png), str(seconds)],
-                           capture_output=True, timeout=seconds + 90)
-        rc_file.write_text(str(r.returncode))
+        for seconds in [w for w in waits if not cached or w > int(cached[-1])]:
+            r = subprocess.run(["nice", "-n", "10", str(SHOT), str(project), str(png), str(seconds)],
+                               capture_output=True, timeout=seconds + 90)
+            cached = [str(r.returncode), str(seconds)]
+            rc_file.write_text(" ".join(cached))
+            if r.returncode != 0 or not uniform(png):
+                break
     log = Path(str(png) + ".log")
     lines = [ln.strip() for ln in (log.read_text(errors="replace").splitlines() if log.exists() else [])
              if ln.strip()]
-    if rc_file.read_text().strip() == "0" and png.exists():
-        return {"ok": True, "png": str(png)}
+    if cached[0] == "0" and png.exists():
+        return {"ok": True, "png": str(png), "seconds": int(cached[-1])}
     ending = [ln for ln in lines if not ln.startswith("nau3d exited") and ln != "no Nau3D window"]
     return {"ok": False, "line": (ending[-1] if ending else "(empty log)")[:240],
             "exit": next((ln for ln in lines if ln.startswith("nau3d exited")), "no window")}

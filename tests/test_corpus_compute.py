@@ -210,7 +210,9 @@ def test_the_spot_lights_cone_comes_through_its_uniform_blocks(runtime_factory):
     Material and LightSpot. Outside the cone every surface is exactly a quarter of its own diffuse
     colour (the grey floor: 0.25 x 0.75 = 48/255), inside it is lit, with nothing in between (the
     cone's edge is a step); a narrower cone (SPOT_CUTOFF, a cosine, raised) lights fewer pixels."""
-    project = nauscat.load(str(CORPUS / "lighting" / "spotLight.xml"), allow_outside=[str(MODELS)])
+    # lenient: the library names shaders/pointLight.vert and others whose files are pointlight.vert...,
+    # found only ignoring case; Nau3D stops there (tests/test_parity.py)
+    project = nauscat.load(str(CORPUS / "lighting" / "spotLight.xml"), lenient=True, allow_outside=[str(MODELS)])
     rt = runtime_factory(project, size=(128, 128))
     rgb = rt.render().read()[..., :3].astype(int)
     grey = (rgb[..., 0] == rgb[..., 1]) & (rgb[..., 1] == rgb[..., 2]) & (rgb[..., 0] < 250)  # floor, not sky
@@ -231,7 +233,9 @@ def test_the_point_light_follows_its_light_block(runtime_factory):
     """pointLight: the floor is lit by the light at LIGHT Sun POSITION (block Lights); moving the light
     (the runtime's copy, as a script would) moves the brightest part of the floor the same way on
     screen, and the image changes only because the block was uploaded again."""
-    project = nauscat.load(str(CORPUS / "lighting" / "pointLight.xml"), allow_outside=[str(MODELS)])
+    # lenient: the library names shaders/pointLight.vert and others whose files are pointlight.vert...,
+    # found only ignoring case; Nau3D stops there (tests/test_parity.py)
+    project = nauscat.load(str(CORPUS / "lighting" / "pointLight.xml"), lenient=True, allow_outside=[str(MODELS)])
     rt = runtime_factory(project, size=(128, 128))
 
     def brightest_floor_column():

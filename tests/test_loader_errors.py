@@ -716,8 +716,15 @@ def test_case_insensitive_file_name_fallback(tmp_path):
     libs = '  <materialLibs><materialLib filename="libs/lib.mlib"/></materialLibs>'
     lib = mlib_xml('<shaders>\n <shader name="s" vs="Shaders/A.VERT"/>\n</shaders>')
     files = {"Libs/Lib.MLIB": lib, "Libs/shaders/a.vert": VS}
-    project = load_ok(tmp_path, project_xml(libs=libs), files)
-    assert project.diagnostics == []
+    # Nau3D reads names as written: on a case-sensitive file system it finds neither file and stops,
+    # so nauscat refuses them, each located; --lenient opens them, each a located warning
+    exc = load_fail(tmp_path, project_xml(libs=libs), files)
+    found_as = ["material library 'libs/lib.mlib' is found only as Libs/Lib.MLIB",
+                "shader file 'Shaders/A.VERT' is found only as shaders/a.vert"]
+    assert [d.message.split(" (names")[0] for d in exc.errors] == found_as
+    project = load_ok(tmp_path, project_xml(libs=libs), files, lenient=True)
+    assert [d.message.split(" (names")[0] for d in project.diagnostics] == found_as
+    assert all("Nau3D stops loading" in d.message and d.severity == "warning" for d in project.diagnostics)
     assert project.libraries["L"].path == str(tmp_path / "Libs" / "Lib.MLIB")
     assert project.shader("L::s").stages["vs"] == [str(tmp_path / "Libs" / "shaders" / "a.vert")]
 

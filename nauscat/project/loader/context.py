@@ -16,7 +16,7 @@ from .. import model as m
 from ..registry import DATA_TYPES, AttrDef, AttrSet, new_registry
 from ..values import ValueProblem, parse_bool, parse_float, parse_int, trailing
 from ..xmlread import Node, read_file
-from .paths import resolve_path
+from .paths import NAU3D_STOPS, exact_path_exists, resolve_path
 
 
 def suggest(word: str, choices) -> str:
@@ -270,8 +270,14 @@ class Context:
     def find_file(self, base_dir: str, rel: str, node: Node, attr: str, what: str) -> str | None:
         path, exists = resolve_path(base_dir, rel)
         if not exists:
-            self.err(f"{what} not found: '{rel}' (looked for {path})", node.attr_loc(attr), demotable=True)
+            self.err(f"{what} not found: '{rel}' (looked for {path}); {NAU3D_STOPS}", node.attr_loc(attr),
+                     demotable=True)
             return None
+        if not exact_path_exists(base_dir, rel):
+            # found only with the case ignored (or through Windows separators): Nau3D reads the name
+            # as written and, on a case-sensitive file system, does not find it
+            self.err(f"{what} '{rel}' is found only as {os.path.relpath(path, base_dir)} (names compared "
+                     f"ignoring case); {NAU3D_STOPS}", node.attr_loc(attr), demotable=True)
         if not os.path.isfile(path):
             kind = "a directory" if os.path.isdir(path) else "not a regular file"
             self.err(f"{what} '{rel}' is {kind} ({path})", node.attr_loc(attr))

@@ -48,6 +48,17 @@ def resolve_path(base_dir: str, rel: str) -> tuple[str, bool]:
     return current, True
 
 
+# what Nau3D itself does with a file it cannot open: ProjectLoader throws, and its GLUT demo prints the
+# message and exits (nauGlut.cpp); said in every message about a file nauscat finds and Nau3D does not
+NAU3D_STOPS = "Nau3D stops loading the project here and exits ('... does not exist'); with --lenient nauscat goes on"
+
+
+def exact_path_exists(base_dir: str, rel: str) -> bool:
+    """Whether the name, as written (with '/' separators), names an existing file or folder: what
+    Nau3D finds on a case-sensitive file system, without resolve_path's case-insensitive fallback."""
+    return os.path.exists(os.path.normpath(os.path.join(base_dir, rel.replace("\\", "/"))))
+
+
 def inside(root: str, path: str) -> bool:
     """Whether `path` (resolved, links followed) lies in the folder `root`."""
     real = os.path.realpath(path)

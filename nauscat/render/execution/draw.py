@@ -48,7 +48,7 @@ def build_items(rt, sources: list[tuple]) -> list[DrawItem]:
         textures = []
         for tb in material.textures:
             tex = rt.resources.texture(tb.texture, tb.loc)
-            textures.append((tb.unit, tex, rt.resources.sampler(tb.sampler)))
+            textures.append((tb.unit, tex, rt.resources.sampler(tb.sampler, id(tex) in rt.resources.mipmapped)))
         check_samplers(rt, material, bindings, textures)
         vao = rt.resources.vao(si.mesh, prog)
         mode = MODES[si.mesh.primitive]

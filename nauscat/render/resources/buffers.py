@@ -393,8 +393,10 @@ class GPUData:
             rt = self.rt
             material = rt.materials.get(run.pass_.material)
             prog = rt.resources.program(material.shader, material.loc, compute=True)
-            textures = [(tb.unit, rt.resources.texture(tb.texture, tb.loc), rt.resources.sampler(tb.sampler))
-                        for tb in material.textures]
+            textures = []
+            for tb in material.textures:
+                tex = rt.resources.texture(tb.texture, tb.loc)
+                textures.append((tb.unit, tex, rt.resources.sampler(tb.sampler, id(tex) in rt.resources.mipmapped)))
             job = self.jobs[id(run)] = (material, prog, bind_program(prog, material, rt), textures,
                                         self.item(prog, material))
         return job

@@ -217,7 +217,11 @@ class Resources:
         self.targets[rt_qname] = tgt
         return tgt
 
-    def sampler(self, settings: dict):
+    def sampler(self, settings: dict, mipmapped: bool = False):
+        """A sampler for a material's texture binding. As Nau3D's GLTextureSampler, the MIN_FILTER a
+        binding does not set is LINEAR_MIPMAP_LINEAR for a texture with a mip chain, LINEAR otherwise."""
+        if mipmapped and "MIN_FILTER" not in settings:
+            settings = {**settings, "MIN_FILTER": "LINEAR_MIPMAP_LINEAR"}
         key = tuple(sorted(settings.items()))
         smp = self.samplers.get(key)
         if smp is not None:

@@ -34,7 +34,7 @@ def neutral_texture(ctx):
 # ----------------------------------------------------------------------------------- images
 def decode_image(res, path: str, what: str, loc: Location | None, flip: bool = True) -> np.ndarray:
     """An image file as (H, W, 4) uint8, bottom row first when `flip` (GL's convention for 2D
-    textures), top row first otherwise (cube-map faces). Its header is read first, so a too-large
+    textures, and Nau3D's for cube-map faces too), top row first otherwise. Its header is read first, so a too-large
     image (or a decompression bomb) is refused before a pixel is decoded; the decoded pixels are
     counted against the memory limit."""
     from PIL import Image, UnidentifiedImageError
@@ -108,9 +108,11 @@ def _upload_2d(res, data: np.ndarray, mipmap: bool):
 
 
 def cube_texture(res, tdef: m.TextureDef):
-    """A cube map from six square images of one size, +X -X +Y -Y +Z -Z. Each face is uploaded top row
-    first (GL's cube-map convention: a face seen from inside the cube shows its image upright)."""
-    faces = [decode_image(res, path, "cube-map face", tdef.loc, flip=False) for path in tdef.faces]
+    """A cube map from six square images of one size, +X -X +Y -Y +Z -Z. Each face is uploaded bottom
+    row first, as Nau3D does (ITextureCubeMap::Create loads every face through DevIL with
+    IL_ORIGIN_LOWER_LEFT, like its 2D textures): so a face's t = 0 edge is its image's bottom row,
+    not the top row GL's cube-map convention would show upright."""
+    faces = [decode_image(res, path, "cube-map face", tdef.loc, flip=True) for path in tdef.faces]
     sizes = {f.shape[:2] for f in faces}
     if len(sizes) != 1 or faces[0].shape[0] != faces[0].shape[1]:
         shown = ", ".join(f"{a}={f.shape[1]}x{f.shape[0]}" for a, f in zip(CUBE_FACES, faces))
