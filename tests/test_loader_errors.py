@@ -514,7 +514,7 @@ def test_lenient_demotes_unknown_tags_and_missing_files(tmp_path):
                    ' <texture name="t" filename="none.png"/>\n</textures>')
     files = {"lib.mlib": lib}
     strict_exc = load_fail(tmp_path, text, files)
-    assert len(strict_exc.errors) == 7
+    assert len(strict_exc.errors) == 8  # the seven, and the scene left with nothing to draw
     project = load_ok(tmp_path, text, files, lenient=True)
     msgs = [d.message for d in project.warnings]
     assert any(s.startswith("unknown tag <FOVY> in <camera>") for s in msgs)
@@ -524,7 +524,8 @@ def test_lenient_demotes_unknown_tags_and_missing_files(tmp_path):
     assert any(s.startswith("shader file not found: 'gone.vert'") for s in msgs)
     assert any(s.startswith("texture image not found: 'none.png'") for s in msgs)
     assert any(s.startswith("material library not found: 'gone.mlib'") for s in msgs)
-    assert len(msgs) == 7 and all(d.severity == "warning" for d in project.diagnostics)
+    assert any(s.startswith("scene 'S' has nothing to draw") for s in msgs)
+    assert len(msgs) == 8 and all(d.severity == "warning" for d in project.diagnostics)
     # the same places as the errors
     by_msg = {d.message: d.location.line_col for d in project.warnings}
     for e in strict_exc.errors:
