@@ -1,5 +1,8 @@
-"""The window's controls: drag to orbit the first pass camera, Up/Down (W/S) to move the sun. They
-change the runtime's copies of the camera and the light, never the loaded project."""
+"""The window's controls: drag to turn the first pass camera, Up/Down (W/S) to move the sun. A camera
+whose file sets a LOOK_AT_POINT orbits it; one that sets only a VIEW (a camera standing in a scene,
+as the sunrise's on the ground) looks around from where it stands, its UP kept, so the horizon stays
+level and a horizontal drag never swings it into the ground. They change the runtime's copies of the
+camera and the light, never the loaded project."""
 from __future__ import annotations
 
 import math
@@ -18,7 +21,7 @@ def run_window(rt, max_frames: int | None = None) -> None:
             break
         dx, dy = window.take_orbit()
         if cams and (dx or dy):
-            orbit(rt.cameras[cams[0]].values, dx, dy)
+            drag(rt.cameras[cams[0]], dx, dy)
         degrees = window.take_sun()
         if suns and degrees:
             # the zenith of a planet-centred scene is where the camera stands; else +y
@@ -49,6 +52,35 @@ def raise_sun(values: dict, radians: float, zenith=(0.0, 1.0, 0.0)) -> None:
     to_sun = horizontal * math.cos(elevation) + up * math.sin(elevation)
     values["DIRECTION"] = (*(-to_sun), 0.0)
     values["NORMALIZED_DIRECTION"] = values["DIRECTION"]
+
+
+def drag(camera, d_azimuth: float, d_elevation: float) -> None:
+    """A mouse drag: orbit the camera's LOOK_AT_POINT when its file sets one, else look around."""
+    if "LOOK_AT_POINT" in camera.explicit:
+        orbit(camera.values, d_azimuth, d_elevation)
+    else:
+        look_around(camera.values, d_azimuth, d_elevation)
+
+
+def look_around(values: dict, d_azimuth: float, d_elevation: float) -> None:
+    """Turn a camera's VIEW about its own POSITION: `d_azimuth` about its UP (the horizon's normal),
+    `d_elevation` towards UP, the elevation clamped short of the zenith and nadir. POSITION and UP do
+    not change, so the horizon stays where it was in the image's rows."""
+    up = np.array(values.get("UP", (0, 1, 0, 0))[:3], dtype=float)
+    up /= np.linalg.norm(up)
+    view = np.array(values["VIEW"][:3], dtype=float)
+    view /= np.linalg.norm(view)
+    elevation = math.asin(max(-1.0, min(1.0, float(view @ up))))
+    horizontal = view - (view @ up) * up
+    if np.linalg.norm(horizontal) < 1e-9:  # looking along UP: any azimuth will do
+        horizontal = np.cross(up, [1.0, 0.0, 0.0] if abs(up[0]) < 0.9 else [0.0, 0.0, 1.0])
+    horizontal /= np.linalg.norm(horizontal)
+    side = np.cross(horizontal, up)  # to the right of the view
+    a = d_azimuth  # the scene follows the mouse: a drag to the right turns the view left, down tilts it up
+    horizontal = horizontal * math.cos(a) - side * math.sin(a)
+    elevation = max(-1.5, min(1.5, elevation + d_elevation))
+    new = horizontal * math.cos(elevation) + up * math.sin(elevation)
+    values["VIEW"] = (*new, 0.0)
 
 
 def orbit(values: dict, d_azimuth: float, d_elevation: float) -> None:
