@@ -5,10 +5,15 @@ driver's preprocessor then exhausts memory or crashes. nauscat expands every mac
 object-like and function-like, with rescanning and without re-expanding a macro inside itself, as the
 C preprocessor does — counting the tokens it produces, and refuses the shader, located at the line,
 as soon as the count passes the budget. Conditional blocks are all taken as active, so the count only
-ever over-estimates. The driver still compiles the original text: this is a check, not a rewrite."""
+ever over-estimates. The driver still compiles the original text: this is a check, not a rewrite.
+
+The result is cached by the source's hash (and the budget): every Runtime of the same project checks
+the same stages, and a Bruneton Runtime's check costs ~120 ms on llvmpipe's machines."""
 from __future__ import annotations
 
+import hashlib
 import re
+from collections import OrderedDict
 
 from ...errors import Location, ShaderError
 
@@ -107,10 +112,37 @@ class Expander:
             raise _Budget
 
 
+CACHE_SIZE = 512  # stages remembered (a digest and two ints each)
+_checked: OrderedDict[bytes, tuple[int, int]] = OrderedDict()  # digest -> (tokens, failing line or 0)
+cache_stats = {"hits": 0, "misses": 0}
+
+
 def check_expansion(text: str, where: str, line_of, limit: int = MAX_TOKENS) -> int:
     """Expand every macro of `text` (a stage's source after #include expansion) and return the tokens
     it makes; raise ShaderError at the line past which the budget is exceeded. `line_of(n)` maps a
-    line number of `text` to (file, line) for the message."""
+    line number of `text` to (file, line) for the message. A source checked before (the same text and
+    budget, by its SHA-256) is answered from the cache, its refusal included."""
+    key = hashlib.sha256(b"%d\0" % limit + text.encode("utf-8", "surrogatepass")).digest()
+    result = _checked.get(key)
+    if result is None:
+        cache_stats["misses"] += 1
+        result = _checked[key] = _expand(text, limit)
+        if len(_checked) > CACHE_SIZE:
+            _checked.popitem(last=False)
+    else:
+        cache_stats["hits"] += 1
+        _checked.move_to_end(key)
+    count, failed = result
+    if failed:
+        path, local = line_of(failed)
+        raise ShaderError(f"{where}: its macros expand to more than {limit} tokens (a macro bomb?): nauscat "
+                          "refuses it before the GL driver's preprocessor would exhaust memory",
+                          Location.at(path, local))
+    return count
+
+
+def _expand(text: str, limit: int) -> tuple[int, int]:
+    """(tokens made, 0), or (budget, the line past which it is exceeded)."""
     ex = Expander(limit)
     lines = _strip_comments(text).split("\n")
     number = 0
@@ -126,8 +158,5 @@ def check_expansion(text: str, where: str, line_of, limit: int = MAX_TOKENS) -> 
                 continue
             ex.expand(_TOKEN.findall(line))
     except (_Budget, RecursionError):
-        path, local = line_of(number)
-        raise ShaderError(f"{where}: its macros expand to more than {limit} tokens (a macro bomb?): nauscat "
-                          "refuses it before the GL driver's preprocessor would exhaust memory",
-                          Location.at(path, local)) from None
-    return ex.count
+        return limit, max(number, 1)
+    return ex.count, 0
