@@ -152,7 +152,8 @@ end
     ('getAttr("IMAGE_TEXTURE", "M::lvl", "LEVEL", 0, t)', "material 'M::lvl' binds no image texture at unit 0; "
                                                           "its image units: 1"),
     ('getAttr("IMAGE_TEXTURE", "CURRENT", "LEVEL", 1, t)', "IMAGE_TEXTURE needs the material's name"),
-    ('getAttr("COLOR", "M::none", "DIFFUSE", 0, t)', "no material 'M::none'"),
+    ('getAttr("COLOR", "M::none", "DIFFUSE", 0, t)', "no material 'M::none' (give its qualified name, "
+                                                   "Lib::material); materials of 'M': M::lvl, M::shiny"),
     ('getAttr("VIEWPORT", "wide", "SIZE", 0, t)', "no viewport 'wide'; viewports: half"),
     ('setAttr("VIEWPORT", "half", "ABSOLUTE_SIZE", 0, {1, 1})', "VIEWPORT.ABSOLUTE_SIZE is read-only"),
 ])

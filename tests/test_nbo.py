@@ -280,3 +280,25 @@ def test_an_nbo_naming_a_missing_texture_is_drawn_white_with_a_warning(write_fil
     assert (r, g, b) == (128, 128, 128)  # the neutral white texture: as without one
     (w,) = [d for d in rt.diagnostics if "none.png" in d.message]
     assert w.severity == "warning" and "diffuse texture of material 'T'" in w.message
+
+
+@needs_terrain
+def test_random_corruptions_of_the_real_file_load_or_are_located_errors():
+    """300 copies of terrainwithsky.nbo, each with 1 to 8 bytes overwritten at random (seeded; one in
+    four in its first 400 bytes, where the counts and names are): every one is read or refused with a
+    LoadError, never another exception."""
+    data = TERRAIN.read_bytes()
+    rng = np.random.default_rng(23)
+    outcomes = {"read": 0, "refused": 0}
+    for _ in range(300):
+        bad = bytearray(data)
+        for _ in range(int(rng.integers(1, 9))):
+            at = int(rng.integers(0, 400)) if rng.random() < 0.25 else int(rng.integers(0, len(data)))
+            bad[at] = int(rng.integers(0, 256))
+        try:
+            read(bytes(bad), str(TERRAIN))
+            outcomes["read"] += 1
+        except LoadError as exc:
+            assert "(at byte " in exc.diagnostics[0].message
+            outcomes["refused"] += 1
+    assert outcomes["read"] > 0 and outcomes["refused"] > 0  # both kinds of corruption were met

@@ -82,9 +82,11 @@ def _material(rt, context: str, what: str) -> m.MaterialDef:
         return own
     mat = materials.get(context)
     if mat is None:
-        known = [q for lib in rt.project.libraries.values() for q in lib.materials]
+        lib = rt.project.libraries.get(context.partition("::")[0])
+        known = (f"materials of '{lib.name}': {', '.join(f'{lib.name}::{q}' for q in lib.materials) or '(none)'}"
+                 if lib is not None else f"libraries: {', '.join(rt.project.libraries)}")
         raise NauscatError(f"getAttr/setAttr: no material '{context}' (give its qualified name, Lib::material); "
-                           f"materials: {', '.join(known[:12]) or '(none)'}")
+                           f"{known}")
     mat = mat.clone(context)
     forget = _forget_bindings(rt, context)
     mat.color = Watched(mat.color, forget)
