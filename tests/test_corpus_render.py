@@ -78,7 +78,7 @@ def lit_side_check(rt, project) -> None:
     p = next(p for p in project.pipeline.passes if p.camera and p.lights)
     cam, light = rt.cameras[p.camera].values, rt.lights[p.lights[0]].values
     first = rt.render().read()[..., :3].astype(float)
-    background = rt.viewport_values(cam.get("viewport"))["CLEAR_COLOR"]
+    background = rt.views.viewport_values(cam.get("viewport"))["CLEAR_COLOR"]
     bg = np.array(background[:3]) * 255
     model = np.abs(first - bg).max(axis=2) > 8
     assert model.mean() > 0.02, "the model is not on screen"
@@ -110,7 +110,7 @@ def test_corpus_project_renders_lit_from_its_light(runtime_factory, rel):
 
 def project_point(rt, camera: str, point, size) -> tuple[int, int]:
     """The (row, column) where a world point lands in a target of `size` seen by `camera`."""
-    mats = rt.camera_matrices(camera, {"ABSOLUTE_RATIO": size[0] / size[1]})
+    mats = rt.views.camera_matrices(camera, {"ABSOLUTE_RATIO": size[0] / size[1]})
     clip = mats.projection_view @ np.array([*point, 1.0])
     x, y = clip[:2] / clip[3]
     return int((1 - y) / 2 * size[1]), int((x + 1) / 2 * size[0])

@@ -50,11 +50,12 @@ PASS_NESTED_LIB = ('<textures><texture name="t"><WIDTH value="4"/><HEIGHT value=
                    '<buffers><buffer name="b"><SIZE value="16"/></buffer></buffers>')
 # ... and the modules that act on the attributes of each type: an honoured attribute is named there
 CONSUMERS = {
-    "PASS": ["render/execution/runtime.py", "render/execution/draw.py", "passes", "project/loader/pipelines.py"],
+    "PASS": ["render/execution/runtime.py", "render/execution/passctx.py", "render/execution/draw.py", "passes",
+             "project/loader/pipelines.py"],
     "CAMERA": ["render/execution/transforms.py", "project/loader/assets.py", "render/gl/window.py"],
-    "VIEWPORT": ["render/execution/runtime.py", "project/loader/assets.py"],
+    "VIEWPORT": ["render/execution/views.py", "render/execution/passctx.py", "project/loader/assets.py"],
     "SCENE": ["render/execution/transforms.py"], "SCENE_OBJECT": ["render/execution/transforms.py"],
-    "RENDER_TARGET": ["render/execution/runtime.py", "render/resources/store.py", "project/loader/libraries.py", "project/model.py"],
+    "RENDER_TARGET": ["render/execution/passctx.py", "render/resources/store.py", "project/loader/libraries.py", "project/model.py"],
     "TEXTURE": ["render/resources/store.py", "render/resources/textures.py", "project/loader/libraries.py"],
     "ARRAY_OF_TEXTURES": ["project/loader/libraries.py"],
     "STATE": ["render/gl/glstate.py", "render/execution/draw.py"],

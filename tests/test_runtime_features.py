@@ -175,7 +175,7 @@ def test_relative_and_absolute_viewports(write_files, runtime_factory):
         "<viewports>", '<viewports><viewport name="Half"><ORIGIN x=0.5 y=0 /><SIZE width=16 height=32 />'
                        '<CLEAR_COLOR r=1 g=1 b=1 a=1 /></viewport>')
     rt, img = render(write_files, runtime_factory, files={"p.xml": xml})
-    vp = rt.viewport_values("Half")
+    vp = rt.views.viewport_values("Half")
     assert vp["ABSOLUTE_ORIGIN"] == (16.0, 0.0) and vp["ABSOLUTE_SIZE"] == (16.0, 32.0)
     assert vp["ABSOLUTE_RATIO"] == 0.5
     assert img[:, :16, :3].max() == 0, "nothing drawn or cleared outside the viewport"

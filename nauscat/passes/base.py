@@ -2,11 +2,13 @@
 
 Three sides, as in Falcor's RenderPass:
 - schema (for the loader): `tags` names the common child tags the loader reads for this class,
-  `own_tags` maps the class's own tags to its methods, `finish` completes a loaded pass (defaults,
-  checks that need the whole pass);
+  `own_tags` maps the class's own tags to its methods, `declare` adds the class's own PASS
+  attributes to the registry, `new_data` makes the class's own parsed fields (`Pass.data`), `finish`
+  completes a loaded pass (defaults, checks that need the whole pass);
 - reflection (for the plan): `reads` and `writes` name what a pass samples and what it draws into;
-- execution (for the runtime): `execute(rt, run)` draws one frame of the pass through the runtime's
-  services (`rt.draw_pass`); GL objects are built lazily there, on first use.
+- execution (for the runtime): `execute(ctx, run)` runs one frame of the pass through a
+  `PassContext` (nauscat/render/execution/passctx.py: draw items, drawing, dispatch, materials, the
+  runtime's cameras and lights); GL objects are built lazily there, on first use.
 """
 from __future__ import annotations
 
@@ -33,6 +35,13 @@ class PassClass:
             self.name = name
 
     # ---------------------------------------------------------------- schema
+    def declare(self, attrs) -> None:
+        """Add the class's own attributes to the PASS attribute set `attrs` (project/registry.AttrSet)."""
+
+    def new_data(self):
+        """The class's own parsed fields of a new pass (`Pass.data`), which its tags fill; None: none."""
+        return None
+
     def finish(self, ctx, node, p: m.Pass, pipeline: m.Pipeline) -> None:
         """Complete a loaded pass; `ctx` is the loader's context (errors, references)."""
 
@@ -72,16 +81,16 @@ class PassClass:
         return list(dict.fromkeys(out))
 
     # ---------------------------------------------------------------- execution
-    def sources(self, rt, run, maps: list[m.MaterialMap]) -> list[tuple]:
+    def sources(self, ctx, run, maps: list[m.MaterialMap]) -> list[tuple]:
         """(scene item, material) pairs the pass draws with the material maps that hold now."""
         raise NotImplementedError
 
-    def prepare(self, rt, run) -> None:
+    def prepare(self, ctx, run) -> None:
         """Build what the pass needs before its first frame (compiling its programs)."""
-        rt.items_for(run)
+        ctx.build_items(run)
 
-    def execute(self, rt, run) -> None:
-        rt.draw_pass(run, self)
+    def execute(self, ctx, run) -> None:
+        ctx.draw(run)
 
 
 def material_textures(project: m.Project, qname: str | None) -> list[str]:
@@ -132,12 +141,11 @@ class ScenePass(PassClass):
                 out += material_io(project, f"{m.DEFAULT_LIB}::{g.material}")[1]
         return list(dict.fromkeys(out + super().data_writes(project, p)))
 
-    def sources(self, rt, run, maps: list[m.MaterialMap]) -> list[tuple]:
-        materials = rt.materials
-        out = [(item, materials.for_object(run.pass_, item.material, maps))
-               for scene_name in run.pass_.scenes for item in rt.resources.scene(scene_name)]
+    def sources(self, ctx, run, maps: list[m.MaterialMap]) -> list[tuple]:
+        out = [(item, ctx.object_material(run.pass_, item.material, maps))
+               for scene_name in run.pass_.scenes for item in ctx.scene_items(scene_name)]
         if not out:
-            check_something_drawn(rt.project, run.pass_)
+            check_something_drawn(ctx.project, run.pass_)
         return out
 
 

@@ -24,18 +24,18 @@ class DepthMapPass(ScenePass):
         values["TYPE"] = "ORTHO"
         ctx.cameras[p.camera] = m.Camera(p.camera, "CAMERA", values, p.loc, [])
 
-    def execute(self, rt, run) -> None:
-        fit_light_camera(rt, run.pass_)
-        rt.draw_pass(run, self)
+    def execute(self, ctx, run) -> None:
+        fit_light_camera(ctx, run.pass_)
+        ctx.draw(run)
 
 
-def fit_light_camera(rt, p: m.Pass) -> None:
+def fit_light_camera(ctx, p: m.Pass) -> None:
     """Point the pass's light camera (the runtime's copy) along its first light and fit it to the
     bounding sphere of the pass's scenes."""
-    light = rt.lights[p.lights[0]]
+    light = ctx.light_values(p.lights[0])
     lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
     for name in p.scenes:
-        for item in rt.resources.scene(name):
+        for item in ctx.scene_items(name):
             a, b = item.mesh.bounds()
             corners = np.array([[x, y, z, 1.0] for x in (a[0], b[0]) for y in (a[1], b[1]) for z in (a[2], b[2])])
             world = corners @ item.model.T
@@ -44,15 +44,15 @@ def fit_light_camera(rt, p: m.Pass) -> None:
         lo, hi = -np.ones(3), np.ones(3)
     centre = (lo + hi) / 2
     radius = max(float(np.linalg.norm(hi - lo)) / 2, 1e-6)
-    d = np.asarray(light.values["DIRECTION"][:3], float)
+    d = np.asarray(light["DIRECTION"][:3], float)
     d = d / np.linalg.norm(d) if np.linalg.norm(d) > 0 else np.array([0.0, -1.0, 0.0])
     up = (0.0, 1.0, 0.0, 0.0) if abs(d[1]) < 0.99 else (1.0, 0.0, 0.0, 0.0)
-    cam = rt.cameras[p.camera].values
-    if light.values["SPOT_CUTOFF"] >= 180:
+    cam = ctx.camera_values(p.camera)
+    if light["SPOT_CUTOFF"] >= 180:
         cam.update(TYPE="ORTHO", POSITION=(*(centre - d * 2 * radius), 1.0), VIEW=(*d, 0.0), UP=up,
                    LEFT=-radius, RIGHT=radius, BOTTOM=-radius, TOP=radius, NEAR=radius * 0.5, FAR=radius * 3.5)
     else:
-        pos = np.asarray(light.values["POSITION"][:3], float)
+        pos = np.asarray(light["POSITION"][:3], float)
         view = centre - pos
         dist = float(np.linalg.norm(view))
         cam.update(TYPE="PERSPECTIVE", FOV=60.0, POSITION=(*pos, 1.0), VIEW=(*(view / max(dist, 1e-9)), 0.0),

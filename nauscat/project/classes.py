@@ -25,14 +25,19 @@ PROVIDER = "nauscat.passes"  # the package whose import registers the classes
 
 
 def register(name: str, cls) -> None:
+    """Add a pass class (nauscat.passes registers its own; a program may add more)."""
     CLASSES[name] = cls
     REFUSED.pop(name, None)
 
 
+def unregister(name: str) -> None:
+    CLASSES.pop(name, None)
+
+
 def table() -> dict[str, object]:
-    """The registered classes, importing their provider on the first call."""
-    if not CLASSES:
-        importlib.import_module(PROVIDER)
+    """The registered classes, importing their provider on the first call (also when a program
+    registered a class of its own before)."""
+    importlib.import_module(PROVIDER)
     return CLASSES
 
 

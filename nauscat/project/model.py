@@ -314,14 +314,11 @@ class Pass(Attributed):
     render_target: str | None = None  # qualified
     material_maps: list[MaterialMap] = field(default_factory=list)
     injection_maps: list[InjectionMap] = field(default_factory=list)
-    texture: str | None = None  # quad passes: the texture the full-screen quad shows
-    material: str | None = None  # quad passes: the material drawn instead of __Quad
     instances: int = 0
     scripts: dict[str, Script] = field(default_factory=dict)
     pre_process: list["ProcessItem"] = field(default_factory=list)  # run right before the pass draws
     post_process: list["ProcessItem"] = field(default_factory=list)  # and right after
-    # compute passes: per axis, the buffer (qualified) and byte offset its group count is read from
-    dim_buffers: tuple = (None, None, None)
+    data: Any = None  # the pass class's own parsed fields (nauscat.passes: QuadData, ComputeData), or None
 
     @property
     def full_name(self) -> str:

@@ -7,6 +7,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from . import classes
+
 # data type -> number of components (scalars are 1); used for parsing and the GLSL type check
 DATA_TYPES = {
     "INT": 1, "UINT": 1, "BOOL": 1, "FLOAT": 1, "DOUBLE": 1, "ENUM": 1, "STRING": 1,
@@ -183,8 +185,6 @@ def _passes(s) -> None:
     p.add("STENCIL_OP_MASK", "UINT", 255, ignored=NO_STENCIL)
     p.add("INSTANCE_COUNT", "UINT", 0)
     p.add("BUFFER_DRAW_INDIRECT", "UINT", 0, readonly=True)
-    for n in ("DIM_X", "DIM_Y", "DIM_Z"):
-        p.add(n, "UINT", 1)  # compute passes: the work-group counts (passes/compute.py)
     p.add("RAY_COUNT", "INT", -1, ignored=NOT_RAY_TRACING)
     p.add("RAYS_PER_PIXEL", "INT", 1, ignored=NOT_RAY_TRACING)
     p.add("MAX_DEPTH", "INT", 1, ignored=NOT_RAY_TRACING)
@@ -385,5 +385,9 @@ ELEMENT_SIZES = {"INT": 4, "UINT": 4, "BOOL": 4, "FLOAT": 4, "DOUBLE": 8, "IVEC2
 
 
 def new_registry() -> dict[str, AttrSet]:
-    """A fresh copy for one project: user attributes must not leak between projects."""
-    return copy.deepcopy(_BASE)
+    """A fresh copy for one project (user attributes must not leak between projects), with the PASS
+    attributes the pass classes declare (passes/compute.py's DIM_X, DIM_Y, DIM_Z)."""
+    registry = copy.deepcopy(_BASE)
+    for cls in classes.table().values():
+        cls.declare(registry["PASS"])
+    return registry

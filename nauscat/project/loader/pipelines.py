@@ -60,6 +60,7 @@ def load_pass(ctx: Context, c: Node, pipeline: m.Pipeline) -> m.Pass | None:
         ctx.err(classes.refusal(c.get("name", ""), name), c.attr_loc("class"))
         return None
     p = ctx.new_object(m.Pass, "PASS", c, pipeline=pipeline.name, pass_class=name)
+    p.data = cls.new_data()
     legacy = {"color": "<color clear=..> is the old pass syntax Nau3D no longer reads; write "
                        "<COLOR_CLEAR value=false/>"}
     tags = {tag: TAGS[tag] for tag in cls.tags}

@@ -94,13 +94,3 @@ class Materials:
             mat.buffers = [b for b in mat.buffers if (b.kind, b.point) not in points] + list(injection.buffers)
         self.own[qname] = mat
         return mat
-
-    def quad_with_texture(self, p: m.Pass, base: str, texture: str) -> m.MaterialDef:
-        """`__Quad` showing `texture` in unit 0, as a quad pass's <texture> asks."""
-        qname = f"{p.full_name}::__Quad"
-        mat = self.own.get(qname)
-        if mat is None:
-            mat = self.get(base).clone(qname)
-            mat.textures = [m.TextureBinding(0, texture, {}, p.loc)]
-            self.own[qname] = mat
-        return mat

@@ -177,7 +177,7 @@ def _camera(v: m.ValueOf, rt) -> Getter:
         attr = CAMERA_DERIVED[comp]
         if name == "CURRENT":
             return lambda dc: getattr(dc.matrices, attr)
-        return lambda dc: getattr(rt.camera_matrices(name, dc.viewport), attr)
+        return lambda dc: getattr(rt.views.camera_matrices(name, dc.viewport), attr)
     if name == "CURRENT":
         return lambda dc: dc.camera.values[comp]
     return lambda dc: rt.cameras[name].values[comp]
@@ -190,9 +190,15 @@ def _light(v: m.ValueOf, rt) -> Getter:
 
     def light_value(dc):
         if vid is None or vid >= len(dc.lights):
-            return rt.no_light_value(comp, dc.pass_, vid)
+            return no_light_value(rt, comp, dc.pass_, vid)
         return dc.lights[vid].values[comp] if comp != "ID" else vid
     return light_value
+
+
+def no_light_value(rt, comp: str, p: m.Pass, vid: int | None):
+    """A LIGHT valueof whose id the pass has no light for: a warning, and the default."""
+    rt.warn_once(f"pass '{p.full_name}' has {len(p.lights)} light(s) but a shader asks for LIGHT id {vid}", p.loc)
+    return rt.project.registry["LIGHT"][comp].default
 
 
 def _texture(v: m.ValueOf, rt) -> Getter:
@@ -241,7 +247,7 @@ def _viewport(v: m.ValueOf, rt) -> Getter:
     comp, name = v.component, v.context
     if name == "CURRENT":
         return lambda dc: dc.viewport[comp]
-    return lambda dc: rt.viewport_values(name)[comp]
+    return lambda dc: rt.views.viewport_values(name)[comp]
 
 
 def _pass(v: m.ValueOf, rt) -> Getter:

@@ -29,7 +29,6 @@ from ...project.registry import ELEMENT_SIZES
 from .blocks import Blocks
 from .formats import NUMPY_DTYPES
 from ..gl.glquery import GL_MAX_ATOMIC_COUNTER_BUFFER_BINDINGS, GL_MAX_IMAGE_UNITS, GLQuery
-from ..execution.uniforms import bind_program
 
 ACCESS_GL = {"READ_ONLY": 0x88B8, "WRITE_ONLY": 0x88B9, "READ_WRITE": 0x88BA}
 FORMAT_GL = {"R8": 0x8229, "R16": 0x822A, "R16F": 0x822D, "R32F": 0x822E, "R8I": 0x8231, "R8UI": 0x8232,
@@ -103,7 +102,6 @@ class GPUData:
         self.blocks = Blocks(rt, self.query)
         self.buffers: dict[str, object] = {}
         self.items: dict[tuple, ItemGPU | None] = {}
-        self.jobs: dict[int, tuple] = {}
         self.cleared: dict[int, int] = {}
         self.mipmapped: set[int] = set()
         self.serial = 0  # counts pass executions: image CLEARs happen once per pass
@@ -349,84 +347,6 @@ class GPUData:
                 rt.warn_once(f"material '{material.name}' binds buffer '{b.buffer}' as {kind} at binding {point}, "
                              f"which shader '{shader}' does not use", b.loc)
 
-    # ------------------------------------------------------------------ compute
-    def dispatch(self, run) -> None:
-        """One compute pass: its material's program, uniforms, textures, images, buffers and blocks,
-        then glDispatchCompute(DIM_X, DIM_Y, DIM_Z)."""
-        rt = self.rt
-        p = run.pass_
-        material, prog, bindings, textures, extra = self.job(run)
-        dc = rt.dc
-        from ..execution.transforms import IDENTITY_MATRICES
-
-        dc.pass_, dc.pass_values, dc.material = p, run.values, material
-        dc.viewport = rt.viewport_values(None)
-        dc.camera = rt.cameras[p.camera] if p.camera else None
-        dc.matrices = rt.camera_matrices(p.camera, dc.viewport) if p.camera else IDENTITY_MATRICES
-        dc.lights = [rt.lights[n] for n in p.lights]
-        dc.render_target = None
-        dc.model, dc.model_normal = np.eye(4), np.eye(3)
-        counts = self.group_counts(run)
-        written = rt.uniform_bytes
-        for b in bindings:
-            data = b.bytes_for(dc)
-            if written.get(b.uniform_key) != data:
-                b.uniform.write(data)
-                written[b.uniform_key] = data
-        for unit, tex, smp in textures:
-            tex.use(location=unit)
-            smp.use(location=unit)
-        rt.sampled.update(id(t) for _u, t, _s in textures)
-        if extra is not None:
-            extra.bind(dc)
-        if all(counts):
-            prog.run(*counts)
-        self.dirty = True
-        for unit, _tex, smp in textures:
-            smp.clear(location=unit)
-
-    def job(self, run) -> tuple:
-        """(material, compute shader, uniform bindings, textures, image/buffer/block bindings) of a
-        compute pass, built once."""
-        job = self.jobs.get(id(run))
-        if job is None:
-            rt = self.rt
-            material = rt.materials.get(run.pass_.material)
-            prog = rt.resources.program(material.shader, material.loc, compute=True)
-            textures = []
-            for tb in material.textures:
-                tex = rt.resources.texture(tb.texture, tb.loc)
-                textures.append((tb.unit, tex, rt.resources.sampler(tb.sampler, id(tex) in rt.resources.mipmapped)))
-            job = self.jobs[id(run)] = (material, prog, bind_program(prog, material, rt), textures,
-                                        self.item(prog, material))
-        return job
-
-    def group_counts(self, run) -> tuple[int, int, int]:
-        """DIM_X, DIM_Y, DIM_Z of the pass (its runtime copy): read from their buffers first where the
-        pass names one (bufferX= offsetX=), as Nau3D's PassCompute::prepare does."""
-        from ...passes.compute import DIM_ATTRS
-
-        p, values = run.pass_, run.values
-        for attr, source in zip(DIM_ATTRS, p.dim_buffers):
-            if source:
-                name, offset = source
-                try:
-                    values[attr] = struct.unpack("<I", self.read_bytes(name, offset, 4, p.loc))[0]
-                except NauscatError as exc:
-                    if isinstance(exc, LoadError):
-                        raise
-                    raise LoadError(f"compute pass '{p.full_name}': {attr} from {exc.diagnostics[0].message}",
-                                    p.loc) from None
-        counts = tuple(int(values[a]) for a in DIM_ATTRS)
-        for attr, count, limit in zip(DIM_ATTRS, counts, self.max_groups):
-            if count > limit:
-                raise LoadError(f"compute pass '{p.full_name}': {attr} = {count} work groups, more than this "
-                                f"OpenGL allows ({limit})", p.loc)
-        if not all(counts) and not any(p.dim_buffers):
-            rt = self.rt
-            rt.warn_once(f"compute pass '{p.full_name}' dispatches no work: DIM_X, DIM_Y, DIM_Z = {counts}", p.loc)
-        return counts
-
     # ------------------------------------------------------------------ valueof getters
     def image_getter(self, v: m.ValueOf):
         rt, comp, unit, current = self.rt, v.component, v.id, v.context == "CURRENT"
@@ -516,7 +436,6 @@ class GPUData:
         self.buffers.clear()
         self.blocks.release()
         self.items.clear()
-        self.jobs.clear()
 
 
 def safe_name(qname: str) -> str:

@@ -304,14 +304,6 @@ class Resources:
         except ValueError as exc:
             raise LoadError(f"terrain '{t.name}': {exc}", t.loc) from None
 
-    def quad_item(self) -> SceneItem:
-        """The full-screen quad of quad passes (one mesh, so one VAO per program)."""
-        if self._quad is None:
-            from ...passes.quad import quad_mesh
-
-            self._quad = SceneItem(quad_mesh(), np.eye(4), "__Quad")
-        return self._quad
-
     def frustum(self, camera: m.Camera) -> Mesh:
         """Every Nau3D camera is also a scene: its view frustum as lines (square aspect)."""
         from ..execution.transforms import CameraMatrices

@@ -59,7 +59,7 @@ def target(rt, type_name: str, context: str, component: str, index: int, current
 def _viewport(rt, context: str, component: str, index: int, current: m.Pass | None) -> dict:
     name = context
     if context == "CURRENT":
-        p = current if current is not None else rt.current_pass()
+        p = current if current is not None else rt.sequencer.current_pass()
         name = m.pass_viewport(p, rt.cameras) if p is not None else None
         if name is None:
             raise NauscatError("getAttr/setAttr: VIEWPORT CURRENT: the current pass draws into no named viewport")
@@ -67,7 +67,7 @@ def _viewport(rt, context: str, component: str, index: int, current: m.Pass | No
         raise NauscatError(f"getAttr/setAttr: no viewport '{name}'; viewports: {', '.join(rt.viewports) or '(none)'}")
     values = rt.viewports[name]
     if component.startswith("ABSOLUTE_"):  # computed from the others, as the draw computes them
-        return Fixed(rt.viewport_values(name), f"VIEWPORT.{component} is computed from ORIGIN, SIZE and RATIO")
+        return Fixed(rt.views.viewport_values(name), f"VIEWPORT.{component} is computed from ORIGIN, SIZE and RATIO")
     return values
 
 

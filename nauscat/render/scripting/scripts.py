@@ -13,12 +13,13 @@ import types
 import traceback
 from typing import Any
 
-from ...errors import Location, NauscatError, ScriptError
+from ...errors import Diagnostic, Location, NauscatError, ScriptError
 from ...project import model as m
 from . import objects
 
 SCRIPTABLE = ("RENDERER", "CAMERA", "LIGHT", "PASS") + objects.TYPES
 MAX_WHILE = 10000  # a RUN_WHILE test that never says False is a bug, not a long render
+MAX_NOTES = 200  # lines of script output kept as notes of a run
 
 
 class ScriptAPI:
@@ -48,7 +49,7 @@ class ScriptAPI:
         if type_name == "RENDERER":
             return rt.renderer_values, registry[type_name][component]
         if type_name == "CAMERA":
-            name = (p.camera if p is not None else rt.current_camera()) if context == "CURRENT" else context
+            name = (p.camera if p is not None else rt.sequencer.current_camera()) if context == "CURRENT" else context
             if name not in rt.cameras:
                 raise NauscatError(f"getAttr/setAttr: no camera '{name}'; cameras: {', '.join(rt.cameras)}")
             return rt.cameras[name].values, registry[type_name][component]
@@ -61,7 +62,7 @@ class ScriptAPI:
                 raise NauscatError(f"getAttr/setAttr: no light '{context}' (id {index}); lights: {', '.join(rt.lights)}")
             return rt.lights[name].values, registry[type_name][component]
         if context == "CURRENT" and p is None:  # a pipeline script: the pass that ran last, else the first
-            p = rt.current_pass()
+            p = rt.sequencer.current_pass()
         name = (p.full_name if p is not None else None) if context == "CURRENT" else context
         if name not in rt.pass_values:
             raise NauscatError(f"getAttr/setAttr: no pass '{context}'; passes: {', '.join(rt.pass_values)}")
@@ -155,6 +156,7 @@ class Scripts:
         self.modules: dict[str, Any] = {}
         self.lua = None
         self.calls: dict[tuple[str, str], int] = {}  # (path, function) -> times called
+        self.notes = 0  # lines the scripts printed
         scripts = m.project_scripts(runtime.project)
         for script in scripts:
             if script.path.lower().endswith(".lua"):
@@ -175,7 +177,7 @@ class Scripts:
                                 self.api._save_folder)  # io.open: reads in the project, writes in the save folder
             try:
                 self.lua = LuaScripts(self.functions, lambda path, s: rt.project.access.read(path, "script file", s.loc),
-                                      rt.script_note, files)
+                                      self.note, files)
             except LuaUnavailable as exc:
                 raise ScriptError(exc.diagnostics[0].message, script.loc) from None
         return self.lua
@@ -200,6 +202,16 @@ class Scripts:
                 self.lua.call(script)  # says so, located at the script's tag
         elif not callable(getattr(self.modules[script.path], script.function, None)):
             raise ScriptError(f"script file {script.path} has no function '{script.function}'", script.loc)
+
+    def note(self, text: str, loc: Location | None) -> None:
+        """What a script prints: a note of the run, the first MAX_NOTES of them, then a count."""
+        self.notes += 1
+        diagnostics = self.api.rt.diagnostics
+        if self.notes <= MAX_NOTES:
+            diagnostics.append(Diagnostic("note", f"script output: {text}", loc))
+        elif self.notes == MAX_NOTES + 1:
+            diagnostics.append(Diagnostic("note", f"scripts printed more than {MAX_NOTES} lines; the rest is not shown",
+                                          loc))
 
     def call(self, script: m.Script, current: m.Pass | None):
         self.api.current_pass = current
