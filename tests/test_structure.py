@@ -18,16 +18,13 @@ TABLES = {
 }
 # what is still over the limits (being split, issue 21): each entry may only shrink or go
 STILL_TO_SPLIT = {
-    "modules": {"physics/multiple.py", "project/model.py", "project/loader/assets.py", "project/loader/libraries.py",
-                "render/execution/runtime.py", "render/resources/buffers.py", "render/scripting/lua.py",
-                "geometry/obj.py"},
+    "modules": {"geometry/obj.py", "physics/multiple.py", "project/loader/libraries.py", "project/model.py",
+                "render/scripting/lua.py"},
     "functions": {"cli/commands.py cmd_render", "geometry/obj.py parse", "physics/multiple.py __init__",
                   "physics/reference.py single_scattering_terms", "physics/truth.py radiance",
-                  "project/loader/assets.py load_animation", "project/loader/libraries.py load_mlib",
-                  "project/loader/libraries.py load_material", "project/xmlread.py parse", "studies/bench.py run_config",
-                  "studies/charts.py charts"},
-    "classes": {"project/loader/context.py Context", "render/execution/runtime.py Runtime",
-                "render/resources/buffers.py GPUData", "render/resources/store.py Resources"},
+                  "project/loader/libraries.py load_mlib", "project/loader/libraries.py load_material",
+                  "project/xmlread.py parse", "studies/bench.py run_config", "studies/charts.py charts"},
+    "classes": {"project/loader/context.py Context", "render/resources/buffers.py GPUData"},
 }
 
 
