@@ -19,6 +19,7 @@ import numpy as np
 
 from ...errors import GLError, LoadError, Location
 from ...project import model as m
+from . import mipmaps
 from .formats import NUMPY_DTYPES, colour_format
 from ..gl.glext import proc_address
 
@@ -102,7 +103,9 @@ def image_texture(res, tdef: m.TextureDef):
 def _upload_2d(res, data: np.ndarray, mipmap: bool):
     tex = res.ctx.texture((data.shape[1], data.shape[0]), 4, data.tobytes())
     if mipmap:
-        tex.build_mipmaps()
+        # the chain built on the CPU (mipmaps.py: llvmpipe's first glGenerateMipmap per context is slow)
+        if not (data.dtype == np.uint8 and mipmaps.upload(res.ctx, tex, data)):
+            tex.build_mipmaps()
         res.mipmapped.add(id(tex))
     return tex
 
