@@ -170,9 +170,8 @@ def read_image_array(path: str, what: str, *, root: str | None = None, budget: l
     a regular file, lies outside `root` (a capture's folder), is not (H, W) or (H, W, C) of a real
     numeric dtype, or would take more than what is left of `budget` ([bytes left], shared by the
     arrays of one comparison; the memory limit by default)."""
-    import io
+    import math
 
-    from .files import read_regular
     from .limits import memory_limit
 
     if root is not None:
@@ -184,13 +183,17 @@ def read_image_array(path: str, what: str, *, root: str | None = None, budget: l
         if dtype.hasobject or dtype.kind not in IMAGE_KINDS or dtype.fields is not None or dtype.subdtype:
             raise LoadError(f"{what} {path} holds {dtype} values; an image array holds real numbers "
                             "(bool, integers or floats)")
-        if len(shape) not in (2, 3) or 0 in shape:
+        if len(shape) not in (2, 3) or any(n <= 0 for n in shape):
             raise LoadError(f"{what} {path}: an image array is (H, W) or (H, W, C) with no empty axis; this one is "
                             f"{shape}")
         if len(shape) == 3 and shape[2] > 4:
             raise LoadError(f"{what} {path}: an image has 1 to 4 channels; this one has {shape[2]}")
-        elements = int(np.prod(shape, dtype=np.int64))
+        elements = math.prod(shape)  # Python integers: a shape's count cannot wrap around
         nbytes = elements * dtype.itemsize
+        on_disk = os.fstat(fh.fileno()).st_size - fh.tell()
+        if nbytes > on_disk:
+            raise LoadError(f"{what} {path} is truncated: its header says {'x'.join(map(str, shape))} {dtype} "
+                            f"({nbytes} bytes of data), the file holds {on_disk}; nothing was read")
         needed = nbytes + elements * 8  # and the float64 working copy the metrics make
         if needed > budget[0]:
             raise LoadError(f"{what} {path} is {'x'.join(map(str, shape))} {dtype}: comparing it needs "

@@ -112,3 +112,62 @@ def test_a_studys_pool_workers_end_with_their_parent(tmp_path, sig):
         time.sleep(0.02)
     left = [p for p in spawned if alive(p)]
     assert not left and time.monotonic() - t0 < 1.0, left
+
+
+# ------------------------------------------------------------------------------- 8. npy headers
+def npy_with_header(path, shape, data_bytes=64, descr="<f4"):
+    """A .npy file whose header claims `shape`, followed by `data_bytes` bytes."""
+    import numpy as np
+
+    with open(path, "wb") as fh:
+        np.lib.format.write_array_header_1_0(fh, {"descr": descr, "fortran_order": False, "shape": shape})
+        fh.write(b"\0" * data_bytes)
+
+
+@pytest.mark.parametrize("shape", [(2, 2 ** 63 - 1), (2 ** 62, 4), (2 ** 40, 2 ** 40, 4), (3, -2), (7, 9, 3)])
+def test_npy_shapes_that_overflow_are_refused_before_reading(tmp_path, shape):
+    """(2, 2**63-1) once wrapped to a small count and read 1.5 GB under a 256 MiB limit; others were
+    internal errors (issue 25, part 8). Every size is a Python integer now, checked against the file."""
+    a = tmp_path / "a.npy"
+    npy_with_header(a, shape)
+    r = cli("diff", a, a, env={"NAUSCAT_MAX_MEMORY": str(256 << 20)})
+    assert_clean_refusal(r, code=4)  # diff's input error
+    assert "a.npy" in r.stderr
+    assert ("truncated" in r.stderr or "over the" in r.stderr or "no empty axis" in r.stderr), r.stderr
+
+
+# ------------------------------------------------------------------------------- 7, 10. preprocessing
+def test_an_include_diamond_is_bounded_in_its_expanded_size(write_files, tmp_path):
+    """26 levels of a file including the next one twice, unguarded: 2**26 copies. It once ran past
+    100 s while memory grew; the expansion is bounded (MAX_EXPANDED_BYTES) and refused, located."""
+    files = {f"proj/i{k}.glsl": f'#include "i{k + 1}.glsl"\n#include "i{k + 1}.glsl"\n' for k in range(26)}
+    files["proj/i26.glsl"] = "float f26() { return 1.0; }\n"
+    frag = '#version 330\n#include "i0.glsl"\nout vec4 c;\nvoid main() { c = vec4(0.5); }\n'
+    project = quad_project(write_files, frag, files=files)
+    t0 = time.monotonic()
+    r = cli("render", project, "-o", tmp_path / "o.png")
+    assert_clean_refusal(r)
+    assert time.monotonic() - t0 < 20
+    assert "#include expansion" in r.stderr and "passes 4 MiB" in r.stderr and ".glsl:" in r.stderr
+
+
+def test_a_line_directive_cannot_redirect_an_error(write_files, tmp_path):
+    frag = "#version 330\n#line 900 7\nout vec4 c;\nvoid main() { c = nonsense; }\n"
+    r = cli("render", quad_project(write_files, frag), "-o", tmp_path / "o.png")
+    assert_clean_refusal(r)
+    assert "f.frag:4:19: error" in r.stderr and ":900:" not in r.stderr
+    good = quad_project(write_files, "#version 330\n#line 900 7\nout vec4 c;\nvoid main() { c = vec4(0.5); }\n",
+                        name="good")
+    r = cli("render", good, "-o", tmp_path / "o.png")
+    assert r.returncode == 0 and "f.frag:2:1: warning: #line is not passed to the compiler" in r.stderr
+
+
+def test_a_newline_in_a_file_name_cannot_forge_a_diagnostic(write_files, tmp_path):
+    forged = "x.frag\nproj/p.xml:1:1: error: forged"
+    project = quad_project(write_files)
+    lib = project.parent / "lib.mlib"
+    lib.write_text(lib.read_text().replace('ps="f.frag"', 'ps="x.frag&#10;proj/p.xml:1:1: error: forged"'))
+    r = cli("render", project, "-o", tmp_path / "o.png")
+    assert_clean_refusal(r)
+    assert forged not in r.stderr and "x.frag\\nproj" in r.stderr
+    assert not [line for line in r.stderr.splitlines() if line.startswith("proj/p.xml:1:1")]

@@ -12,6 +12,7 @@ from ...files import Access
 _INCLUDE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]')
 _VERSION = re.compile(r"^\s*#\s*version\b")
 _LINE = re.compile(r"^#line (\d+) (\d+)$")
+_USER_LINE = re.compile(r"^\s*#\s*line\b")
 # Mesa: "0:12(5): error: ..."; other drivers: "ERROR: 0:12: ..." and "0(12) : error ..."
 _MESSAGE = [
     re.compile(r"^(?P<src>\d+):(?P<line>\d+)\((?P<col>\d+)\):\s*(?P<kind>error|warning)\s*:?\s*(?P<msg>.*)$"),
@@ -21,6 +22,9 @@ _MESSAGE = [
 STAGE_NAMES = {"vertex_shader": "vs", "fragment_shader": "ps", "geometry_shader": "gs",
                "tess_control_shader": "tc", "tess_evaluation_shader": "te", "compute_shader": "cs"}
 MAX_INCLUDE_DEPTH = 32
+# a stage's text after #include expansion: real shaders are tens of kilobytes (the scattering ports
+# under 100 KiB); a diamond of unguarded includes doubles at each level, so the total is bounded too
+MAX_EXPANDED_BYTES = 4 * 2 ** 20
 
 
 @dataclass
@@ -31,6 +35,8 @@ class Source:
     text: str
     files: list[str] = field(default_factory=list)
     lines: list[list[str] | None] = field(default_factory=list)
+    table: list[tuple[int, int]] = field(default_factory=list)  # (file index, line) of each expanded line
+    notes: list[Diagnostic] = field(default_factory=list)  # warnings met while expanding
 
     def file_line(self, path: str, line: int) -> str | None:
         if path not in self.files:
@@ -44,15 +50,12 @@ class Source:
         return path in self.files and self.lines[self.files.index(path)] is not None
 
     def origin_of(self, number: int) -> tuple[str, int]:
-        """(file, line) of line `number` (1-based) of the expanded text, through its #line markers."""
-        path, base, at = (self.files[0] if self.files else "<generated>"), 1, 1
-        for i, text in enumerate(self.text.split("\n")[:number], start=1):
-            m = _LINE.match(text)
-            if m:
-                idx = int(m.group(2))
-                path = self.files[idx] if idx < len(self.files) else path
-                base, at = int(m.group(1)), i + 1
-        return path, base + (number - at)
+        """(file, line) of line `number` (1-based) of the expanded text, through nauscat's own line
+        table (the project's own `#line` directives are removed, so they cannot redirect it)."""
+        if not self.table:
+            return (self.files[0] if self.files else "<generated>"), number
+        idx, line = self.table[max(0, min(number, len(self.table)) - 1)]
+        return self.files[idx], line
 
 
 def expand(paths: list[str], origin: Location | None = None, access: Access | None = None) -> Source:
@@ -62,6 +65,17 @@ def expand(paths: list[str], origin: Location | None = None, access: Access | No
     out = Source("")
     body: list[str] = []
     version: list[str] = []
+    size = [0]
+    read: dict[str, list[str]] = {}
+
+    def add(text: str, idx: int, line: int) -> None:
+        body.append(text)
+        out.table.append((idx, line))
+        size[0] += len(text) + 1
+        if size[0] > MAX_EXPANDED_BYTES:
+            raise ShaderError(f"the #include expansion of {paths[0]} passes {MAX_EXPANDED_BYTES // 2 ** 20} MiB (a file "
+                              "included again and again?): nauscat refuses it before the GL driver sees it",
+                              Location.at(out.files[idx], line))
 
     def file_index(path: str, lines: list[str]) -> int:
         if path not in out.files:
@@ -73,18 +87,25 @@ def expand(paths: list[str], origin: Location | None = None, access: Access | No
         if len(stack) > MAX_INCLUDE_DEPTH:
             raise ShaderError(f"#include nesting deeper than {MAX_INCLUDE_DEPTH}: {' -> '.join(stack)}", where)
         what = "#include file" if included else "shader file"
-        try:
-            raw = access.read(path, what, where, must_be_inside=included)
-        except LoadError as exc:
-            raise ShaderError(exc.diagnostics) from None
-        lines = raw.decode("utf-8", errors="replace").splitlines()
+        lines = read.get(path)
+        if lines is None:  # each file is read once per stage, however often it is included
+            try:
+                raw = access.read(path, what, where, must_be_inside=included)
+            except LoadError as exc:
+                raise ShaderError(exc.diagnostics) from None
+            lines = read[path] = raw.decode("utf-8", errors="replace").splitlines()
         idx = file_index(path, lines)
-        body.append(f"#line 1 {idx}")
+        add(f"#line 1 {idx}", idx, 1)
         for number, line in enumerate(lines, start=1):
             if _VERSION.match(line):
                 if not version:
                     version.append(line)
-                body.append("")  # keep numbering
+                add("", idx, number)  # keep numbering
+                continue
+            if _USER_LINE.match(line):  # it would make the compiler's positions point elsewhere
+                out.notes.append(Diagnostic("warning", "#line is not passed to the compiler: nauscat locates "
+                                            "messages in the files as written", Location.at(path, number)))
+                add("", idx, number)
                 continue
             inc = _INCLUDE.match(line)
             if inc:
@@ -95,15 +116,17 @@ def expand(paths: list[str], origin: Location | None = None, access: Access | No
                 if not os.path.exists(target):
                     raise ShaderError(f"#include file not found: '{inc.group(1)}' (looked for {target})", here)
                 emit(target, stack + (target,), here, included=True)
-                body.append(f"#line {number + 1} {idx}")
+                add(f"#line {number + 1} {idx}", idx, number)
                 continue
-            body.append(line)
+            add(line, idx, number)
 
     for p in paths:
         emit(p, (p,), origin, included=False)
     if not version:
         raise ShaderError(f"{paths[0]} has no #version line; nauscat needs '#version 330' or later "
                           "(it adds no header, like Nau3D)", Location.at(paths[0], 1))
+    if version:  # the hoisted #version is line 1 of the text
+        out.table.insert(0, out.table[0] if out.table else (0, 1))
     out.text = "\n".join(version + body) + "\n"
     return out
 

@@ -109,6 +109,8 @@ class Resources:
                 raise ShaderError(f"shader '{shader_name}' has a {stage} stage, which nauscat cannot run", sdef.loc)
         sources = {stage: glsl.expand(paths, sdef.loc, self.project.access) for stage, paths in sdef.stages.items()}
         for stage, src in sources.items():
+            for note in src.notes:
+                self.warn(note.message, note.location)
             check_expansion(src.text, f"shader '{shader_name}' ({stage})", src.origin_of)
             self.files_read += [f for f in src.files if f not in self.files_read]
         try:
