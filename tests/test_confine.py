@@ -171,3 +171,87 @@ def test_a_newline_in_a_file_name_cannot_forge_a_diagnostic(write_files, tmp_pat
     assert_clean_refusal(r)
     assert forged not in r.stderr and "x.frag\\nproj" in r.stderr
     assert not [line for line in r.stderr.splitlines() if line.startswith("proj/p.xml:1:1")]
+
+
+# ------------------------------------------------------------------------------- 5. Lua bounds
+def lua_run(write_files, runtime_factory, body: str):
+    """Render one frame of a project whose preScript `go` (in s.lua) is `body`; the ScriptError and
+    the seconds it took."""
+    from nauscat.render.scripting.scripts import ScriptError
+    from tests.test_lua import make, pre
+
+    _, rt = make(write_files, runtime_factory, f"\ngo = function()\n{body}\nend\n", pre("go"))
+    t0 = time.monotonic()
+    with pytest.raises(ScriptError) as info:
+        rt.render(1)
+    return info.value, time.monotonic() - t0, rt
+
+
+@pytest.fixture
+def short_bound(monkeypatch):
+    from nauscat.render.scripting import lua as lua_bridge
+
+    monkeypatch.setattr(lua_bridge, "MAX_SECONDS", 0.3)
+
+
+SLY_LOOPS = {
+    "coroutine under pcall": "  while true do pcall(coroutine.resume, coroutine.create(function() while true do end end)) end",
+    "wrap under pcall": "  local f = coroutine.wrap(function() while true do end end)\n  while true do pcall(f) end",
+    "nested pcall": "  while true do pcall(pcall, function() while true do end end) end",
+    "xpcall with a looping handler": "  while true do xpcall(function() while true do end end, "
+                                     "function() while true do end end) end",
+}
+
+
+@pytest.mark.parametrize("body", SLY_LOOPS.values(), ids=SLY_LOOPS.keys())
+def test_script_loops_cannot_escape_the_time_bound(write_files, runtime_factory, short_bound, body):
+    """Issue 25 part 5: a loop in a coroutine resumed under pcall ran for minutes."""
+    error, seconds, _ = lua_run(write_files, runtime_factory, body)
+    assert "ran longer than 0.3 s of CPU" in str(error) and seconds < 3
+    where = error.diagnostics[0].location
+    assert where.path.endswith("s.lua") and where.line_col[0] in (2, 3)  # the body (write_files drops line 1)
+
+
+def test_finalizers_are_refused(write_files, runtime_factory):
+    """__gc ran outside the guarded call: at a collection, and at release() + gc.collect() through
+    the API, where it hung and ignored Ctrl-C. A metatable with __gc is refused, located."""
+    import gc
+
+    error, seconds, rt = lua_run(write_files, runtime_factory,
+                                 "  setmetatable({}, {__gc = function() while true do end end})")
+    assert "__gc (a finalizer) is not offered to scripts" in str(error)
+    assert error.diagnostics[0].location.line_col[0] == 2  # (write_files drops the leading newline)
+    t0 = time.monotonic()
+    rt.release()
+    gc.collect()
+    assert time.monotonic() - t0 < 2
+
+
+def test_pathological_patterns_are_refused_before_they_run(write_files, runtime_factory):
+    error, seconds, _ = lua_run(write_files, runtime_factory,
+                                '  local s = string.rep("a", 20000)\n  local at = s:find(".-.-.-.-x")')
+    assert "string.find: the pattern '.-.-.-.-x' may take more than 1e+08 steps" in str(error) and seconds < 3
+    assert error.diagnostics[0].location.line_col[0] == 3
+
+
+def test_patterns_of_real_scripts_still_match(write_files, runtime_factory):
+    """The bound counts the runs a class can match: a key = value line of 10 kB is cheap (unless the
+    value is one 10 kB word, which %w+ could backtrack over)."""
+    from tests.test_lua import make, pre
+
+    body = ('  local line = "  speed = " .. string.rep("9,", 5000) .. "  "\n'
+            '  local k, v = line:match("^%s*(%w+)%s*=%s*(.-)%s*$")\n'
+            '  local n = 0\n  for w in string.gmatch("a b c", "%a+") do n = n + 1 end\n'
+            '  local t = string.gsub("x.y", "%.", "/")\n'
+            '  setAttr("RENDERER", "CURRENT", "step", 0, {#v + n + (k == "speed" and 0.5 or 0) + #t})')
+    _, rt = make(write_files, runtime_factory, f"\ngo = function()\n{body}\nend\n", pre("go"))
+    rt.render(1)
+    assert rt._script_host.api.getAttr("RENDERER", "CURRENT", "step", 0) == pytest.approx(10000 + 3 + 0.5 + 3)
+
+
+def test_print_is_bounded_in_bytes(write_files, runtime_factory):
+    """5 MB x 200 prints once reached 1.5 GB of memory and 1 GB on stderr."""
+    error, seconds, rt = lua_run(write_files, runtime_factory,
+                                 '  local s = string.rep("x", 5 * 1024 * 1024)\n  for i = 1, 200 do print(s) end')
+    assert "print: the scripts printed more than 1024 KiB in all" in str(error) and seconds < 3
+    assert error.diagnostics[0].location.line_col[0] == 3

@@ -22,9 +22,11 @@ naming one is a located error saying so. `io` is confined (render/luaio.py): `io
 `io.close`, `io.type` and the file methods, reading files of the project's folder and writing
 (w, a) files of the save folder, within a byte budget per run; no popen, no standard streams. Files are compiled as text only (no bytecode), read through
 the project's access rule. Each call runs under a time bound (MAX_SECONDS of the thread's CPU
-time, checked every HOOK_EVERY Lua instructions; a single long call into Lua's C library, such as
-a pattern match on a huge string, is not interrupted — the CLI's --timeout is the bound for that)
-and the whole state under a memory bound (MAX_MEMORY bytes). Python objects never reach Lua: the bridge passes numbers,
+time, checked every HOOK_EVERY Lua instructions, in every coroutine; once it is up, at every
+instruction, and a script's own xpcall handler is no longer called), and the whole state under a
+memory bound (MAX_MEMORY bytes). What the hook cannot reach is refused instead: metatables with
+__gc (finalizers run outside any call), and patterns whose worst case in Lua's C matcher passes
+luabounds.MAX_STEPS. print is bounded in bytes (MAX_PRINT in all, MAX_PRINT_LINE shown a line). Python objects never reach Lua: the bridge passes numbers,
 strings and booleans, and builds tables from them."""
 from __future__ import annotations
 
@@ -35,9 +37,12 @@ from typing import Callable
 
 from ...errors import Location, NauscatError, ScriptError, display_path
 from ...project import model as m
+from .luabounds import MAX_STEPS, PATTERN_GUARD
 
 MAX_MEMORY = 64 << 20  # bytes for the whole Lua state: Nau3D's scripts use kilobytes
 MAX_SECONDS = 10.0  # CPU seconds per call of a script (or per file's top level)
+MAX_PRINT = 1 << 20  # bytes the scripts of a run may print in all
+MAX_PRINT_LINE = 4096  # bytes of one print shown (the rest is counted)
 HOOK_EVERY = 1000  # Lua instructions between two looks at the clock
 LUA_MODULES = ("lua53", "lua54", "lua52", "lua51")  # Nau3D links Lua 5.3; the others only if lupa lacks it
 ABSENT = ("os", "io", "debug", "package", "require", "load", "dofile", "loadfile", "collectgarbage",
@@ -68,13 +73,18 @@ def lua_module():
 # The privileged side, run once with the real globals: it builds the sandbox and returns the three
 # functions Python uses. Script code only ever sees `env`.
 _SETUP = r"""
-local invoke, note, api_names, nau3d_api, absent, max_seconds, hook_every, clock, fopen, fwrite, fclose = ...
+local invoke, note, api_names, nau3d_api, absent, max_seconds, hook_every, clock, max_print, max_line, max_steps,
+      fopen, fwrite, fclose = ...
 local load, type, select, error, pairs, ipairs, tostring, xpcall, pcall, setmetatable, rawget =
       load, type, select, error, pairs, ipairs, tostring, xpcall, pcall, setmetatable, rawget
 local concat, pack, unpack = table.concat, table.pack, table.unpack
 local getinfo, sethook = debug.getinfo, debug.sethook
+local rawfind, rawmatch, rawgmatch, rawgsub, sub = string.find, string.match, string.gmatch, string.gsub, string.sub
+local cocreate, coresume, corunning = coroutine.create, coroutine.resume, coroutine.running
+local main_thread = corunning()
 
 local function copy(t) local c = {} for k, v in pairs(t) do c[k] = v end return c end
+%%PATTERNS%%
 string.dump = nil  -- also gone from the strings' own metatable
 getmetatable("").__metatable = "string"
 
@@ -91,10 +101,32 @@ local function where(level)
   return info and info.source or "", info and info.currentline or 0
 end
 
+-- print: bounded in bytes (in all, and each line shown), not only in lines (the runtime's notes)
+local printed = 0
 env.print = function(...)
   local n, parts = select("#", ...), {}
-  for i = 1, n do parts[i] = tostring((select(i, ...))) end
-  note(concat(parts, "\t"), where(2))
+  for i = 1, n do
+    parts[i] = tostring((select(i, ...)))
+    printed = printed + #parts[i] + 1
+    if printed > max_print then
+      error("print: the scripts printed more than " .. (max_print // 1024) .. " KiB in all (nauscat's bound on " ..
+            "what scripts print)", 2)
+    end
+  end
+  local text = concat(parts, "\t")
+  if #text > max_line then text = sub(text, 1, max_line) .. " ... (" .. (#text - max_line) .. " more bytes)" end
+  note(text, where(2))
+end
+
+-- finalizers would run outside any script call (at a collection, at the state's close) and so outside
+-- the time bound: a metatable with __gc is refused (Lua 5.3 marks an object for finalization only
+-- when its metatable has __gc as it is set, so checking here is enough)
+env.setmetatable = function(t, mt)
+  if type(mt) == "table" and rawget(mt, "__gc") ~= nil then
+    error("setmetatable: a metatable with __gc (a finalizer) is not offered to scripts: finalizers run outside " ..
+          "the script's time bound", 2)
+  end
+  return setmetatable(t, mt)
 end
 
 local function bridge(name)
@@ -147,20 +179,20 @@ local function make_io(fopen, fwrite, fclose)
       s.pos = pos + math.floor(fmt)
       return data:sub(pos, s.pos - 1)
     end
-    local c = type(fmt) == "string" and fmt:gsub("^%*", ""):sub(1, 1) or ""
+    local c = type(fmt) == "string" and sub(rawgsub(fmt, "^%*", ""), 1, 1) or ""
     if c == "a" then s.pos = #data + 1 return data:sub(pos) end
     if c == "l" or c == "L" then
       if pos > #data then return nil end
-      local e = data:find("\n", pos, true)
+      local e = rawfind(data, "\n", pos, true)
       if not e then s.pos = #data + 1 return data:sub(pos) end
       s.pos = e + 1
       return data:sub(pos, c == "l" and e - 1 or e)
     end
     if c == "n" then
       for _, pattern in ipairs(number_patterns) do
-        local a, b = data:find(pattern, pos)
-        local v = a and tonumber(data:sub(a, b))
-        if v then s.pos = b + 1 return v end
+        local a, b = rawfind(sub(data, pos, pos + 200), pattern)  -- Lua's io reads at most 200 characters
+        local v = a and tonumber(sub(data, pos + a - 1, pos + b - 1))
+        if v then s.pos = pos + b return v end
       end
       return nil
     end
@@ -238,7 +270,7 @@ local function make_io(fopen, fwrite, fclose)
     if type(name) ~= "string" then error("bad argument #1 to 'open' (string expected, got " .. type(name) .. ")", 0) end
     mode = mode == nil and "r" or mode
     if type(mode) ~= "string" then error("bad argument #2 to 'open' (string expected, got " .. type(mode) .. ")", 0) end
-    local base, plus = mode:match("^([rwa])(%+?)b?$")
+    local base, plus = rawmatch(mode, "^([rwa])(%+?)b?$")
     if not base then error("bad argument #2 to 'open' (invalid mode '" .. mode .. "')", 0) end
     if plus ~= "" then
       error("io.open: mode '" .. mode .. "' (reading and writing one file) is not offered to scripts; valid: r, w, a", 0)
@@ -303,18 +335,47 @@ end})
 
 -- the time bound: a count hook on the state (coroutines inherit it). Once the time is up it fires at
 -- every instruction, so a script that catches the error with pcall meets it again at its next one
+-- Every coroutine a script makes is known (weakly), so that once the time is up the hook fires at
+-- every instruction of every thread: a loop in a coroutine resumed under pcall meets it too
 local deadline, expired = nil, false
+local threads = setmetatable({}, {__mode = "k"})
 local hook
+local function hook_all(count)
+  sethook(main_thread, hook, "", count)
+  for co in pairs(threads) do sethook(co, hook, "", count) end
+end
 hook = function()
   if deadline and clock() > deadline then
     local info = getinfo(2, "S")  -- only a script's own code is stopped, never this side's
-    if info and info.source:sub(1, 5) == "=lua#" then
-      if not expired then expired = true sethook(hook, "", 1) end
+    if info and sub(info.source, 1, 5) == "=lua#" then
+      if not expired then expired = true hook_all(1) sethook(hook, "", 1) end
       error("time", 0)
     end
   end
 end
-sethook(hook, "", hook_every)
+hook_all(hook_every)
+env.coroutine.create = function(fn)
+  local co = cocreate(fn)
+  threads[co] = true
+  sethook(co, hook, "", expired and 1 or hook_every)
+  return co
+end
+-- the time-out is raised inside the hook, where Lua runs a message handler with hooks off: once the
+-- time is up a script's own handler is not called (the error goes on as it is)
+env.xpcall = function(fn, handler, ...)
+  if type(handler) ~= "function" then
+    error("bad argument #2 to 'xpcall' (function expected, got " .. type(handler) .. ")", 2)
+  end
+  return xpcall(fn, function(e) if expired then return e end return handler(e) end, ...)
+end
+env.coroutine.wrap = function(fn)
+  local co = env.coroutine.create(fn)
+  return function(...)
+    local result = pack(coresume(co, ...))
+    if not result[1] then error(result[2], 0) end
+    return unpack(result, 2, result.n)
+  end
+end
 
 local function handler(err)
   local level, source, line = 2, nil, 0
@@ -332,7 +393,7 @@ local function guarded(fn, ...)
   deadline, expired = clock() + max_seconds, false
   local result = pack(xpcall(fn, handler, ...))
   deadline = nil
-  if expired then sethook(hook, "", hook_every) end
+  if expired then hook_all(hook_every) sethook(hook, "", hook_every) end
   if not result[1] then
     local e = result[2]
     local text = expired and ("the script ran longer than " .. max_seconds .. " s of CPU (nauscat's bound on a " ..
@@ -361,6 +422,7 @@ local function exists(name) return type(rawget(env, name)) == "function" end
 return run_file, call, exists
 """
 
+_SETUP = _SETUP.replace("%%PATTERNS%%", PATTERN_GUARD)
 _POSITION = re.compile(r"lua#(\d+):(\d+):\s*")
 
 
@@ -384,7 +446,7 @@ class LuaScripts:
         # the clock is this thread's CPU time: llvmpipe's threads, still drawing, do not count
         setup = self.runtime.execute(_SETUP, self._invoke, self._print, self._strings(api_functions),
                                      self._strings(NAU3D_API), self._strings(ABSENT), float(MAX_SECONDS),
-                                     HOOK_EVERY, time.thread_time,
+                                     HOOK_EVERY, time.thread_time, MAX_PRINT, MAX_PRINT_LINE, MAX_STEPS,
                                      *((files.open, files.write, files.close) if files is not None else ()))
         self.files_io = files  # render/luaio.ScriptFiles: what io.open may open (None: no io)
         self._run_file, self._call, self._exists = setup
