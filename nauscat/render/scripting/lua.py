@@ -38,6 +38,7 @@ from typing import Callable
 from ...errors import Location, NauscatError, ScriptError, display_path
 from ...project import model as m
 from .luabounds import MAX_STEPS, PATTERN_GUARD
+from .luaio import IO_LUA
 
 MAX_MEMORY = 64 << 20  # bytes for the whole Lua state: Nau3D's scripts use kilobytes
 MAX_SECONDS = 10.0  # CPU seconds per call of a script (or per file's top level)
@@ -152,170 +153,7 @@ local function bridge(name)
 end
 
 
--- io for consented scripts (render/luaio.py decides what a name may open): a file open for reading
--- holds its whole text, read when it was opened; a write goes to Python at once; a handle is a table
--- only this side knows, so a forged one is refused. Errors carry no position: the handler locates
--- them at the script's line.
-local function make_io(fopen, fwrite, fclose)
-  local state = setmetatable({}, {__mode = "k"})
-  local methods = {}
-  local meta = {__index = methods, __metatable = "file", __name = "FILE*"}
-  meta.__tostring = function(f) return state[f] and state[f].closed and "file (closed)" or "file" end
-
-  local function check(f, name)
-    local s = state[f]
-    if not s then error("bad argument #1 to '" .. name .. "' (FILE* expected, got " .. type(f) .. ")", 0) end
-    if s.closed then error("attempt to use a closed file", 0) end
-    return s
-  end
-
-  local number_patterns = {"^%s*[%+%-]?0[xX][%x%.]+[pP][%+%-]?%d+", "^%s*[%+%-]?0[xX][%x%.]+",
-                           "^%s*[%+%-]?%d*%.?%d*[eE][%+%-]?%d+", "^%s*[%+%-]?%d*%.?%d*"}
-  local function read1(s, fmt, i)
-    local data, pos = s.data, s.pos
-    if math.type(fmt) then
-      if fmt < 0 then error("bad argument #" .. i .. " to 'read' (invalid format)", 0) end
-      if pos > #data then return nil end  -- read(0) is "" before the end, nil at it
-      s.pos = pos + math.floor(fmt)
-      return data:sub(pos, s.pos - 1)
-    end
-    local c = type(fmt) == "string" and sub(rawgsub(fmt, "^%*", ""), 1, 1) or ""
-    if c == "a" then s.pos = #data + 1 return data:sub(pos) end
-    if c == "l" or c == "L" then
-      if pos > #data then return nil end
-      local e = rawfind(data, "\n", pos, true)
-      if not e then s.pos = #data + 1 return data:sub(pos) end
-      s.pos = e + 1
-      return data:sub(pos, c == "l" and e - 1 or e)
-    end
-    if c == "n" then
-      for _, pattern in ipairs(number_patterns) do
-        local a, b = rawfind(sub(data, pos, pos + 200), pattern)  -- Lua's io reads at most 200 characters
-        local v = a and tonumber(sub(data, pos + a - 1, pos + b - 1))
-        if v then s.pos = pos + b return v end
-      end
-      return nil
-    end
-    error("bad argument #" .. i .. " to 'read' (invalid format)", 0)
-  end
-
-  function methods.read(f, ...)
-    local s = check(f, "read")
-    if not s.data then return nil, "Bad file descriptor", 9 end
-    local n = select("#", ...)
-    if n == 0 then return read1(s, "l", 1) end
-    local out = {}
-    for i = 1, n do
-      out[i] = read1(s, (select(i, ...)), i)
-      if out[i] == nil then return unpack(out, 1, i) end
-    end
-    return unpack(out, 1, n)
-  end
-
-  function methods.lines(f, ...)
-    local s = check(f, "lines")
-    local formats = pack(...)
-    return function()
-      if s.closed then error("file is already closed", 0) end
-      if formats.n == 0 then return read1(s, "l", 1) end
-      return methods.read(f, unpack(formats, 1, formats.n))
-    end
-  end
-
-  function methods.write(f, ...)
-    local s = check(f, "write")
-    if not s.id then return nil, "Bad file descriptor", 9 end
-    local parts = {}
-    for i = 1, select("#", ...) do
-      local v = select(i, ...)
-      if type(v) == "string" then parts[i] = v
-      elseif math.type(v) == "integer" then parts[i] = string.format("%d", v)
-      elseif type(v) == "number" then parts[i] = string.format("%.14g", v)
-      else error("bad argument #" .. i .. " to 'write' (string expected, got " .. type(v) .. ")", 0) end
-    end
-    local data = concat(parts)
-    if utf8.len(data) == nil then  -- Python takes UTF-8 text from Lua: other bytes travel as numbers
-      local bytes = {}
-      for i = 1, #data do bytes[i] = data:byte(i) end
-      data = bytes
-    end
-    local status, value = fwrite(s.id, data)
-    if status == "refused" then error(value, 0) end
-    if status ~= "ok" then return nil, value end
-    return f
-  end
-
-  function methods.close(f)
-    local s = check(f, "close")
-    s.closed, s.data = true, nil
-    if s.id then fclose(s.id) end
-    return true
-  end
-
-  function methods.flush(f) check(f, "flush") return f end
-  function methods.setvbuf(f) check(f, "setvbuf") return true end
-
-  function methods.seek(f, whence, offset)
-    local s = check(f, "seek")
-    whence, offset = whence or "cur", offset or 0
-    if not s.data then error("file:seek: a file open for writing only appends in nauscat's sandbox", 0) end
-    local base = (whence == "set" and 0) or (whence == "cur" and s.pos - 1) or (whence == "end" and #s.data)
-    if not base or not math.type(offset) then error("bad argument to 'seek' (invalid option)", 0) end
-    if base + offset < 0 then return nil, "Invalid argument", 22 end
-    s.pos = base + offset + 1
-    return base + offset
-  end
-
-  local function open(name, mode)
-    if type(name) ~= "string" then error("bad argument #1 to 'open' (string expected, got " .. type(name) .. ")", 0) end
-    mode = mode == nil and "r" or mode
-    if type(mode) ~= "string" then error("bad argument #2 to 'open' (string expected, got " .. type(mode) .. ")", 0) end
-    local base, plus = rawmatch(mode, "^([rwa])(%+?)b?$")
-    if not base then error("bad argument #2 to 'open' (invalid mode '" .. mode .. "')", 0) end
-    if plus ~= "" then
-      error("io.open: mode '" .. mode .. "' (reading and writing one file) is not offered to scripts; valid: r, w, a", 0)
-    end
-    local status, value = fopen(base, name)
-    if status == "refused" then error(value, 0) end
-    if status == "missing" then return nil, value, 2 end
-    local f = setmetatable({}, meta)
-    state[f] = status == "data" and {data = value, pos = 1} or {id = value}
-    return f
-  end
-
-  local io = {open = open}
-  function io.lines(name, ...)
-    if name == nil then error("io.lines() reads standard input, which scripts do not have: give a file name", 0) end
-    local f, message = open(name, "r")
-    if not f then error(message, 0) end
-    local s, formats = state[f], pack(...)
-    return function()
-      if s.closed then return nil end
-      local v = formats.n == 0 and read1(s, "l", 1) or (methods.read(f, unpack(formats, 1, formats.n)))
-      if v == nil then methods.close(f) end
-      return v
-    end
-  end
-  function io.close(f)
-    if f == nil then error("io.close() closes standard output, which scripts do not have: close a file", 0) end
-    return methods.close(f)
-  end
-  function io.type(f)
-    local s = rawget(state, f)
-    return s and (s.closed and "closed file" or "file") or nil
-  end
-  local why = {popen = "io.popen runs programs: it is not offered to scripts",
-               tmpfile = "io.tmpfile is not offered to scripts: open a file of the save folder with io.open(name, \"w\")"}
-  for _, k in ipairs({"read", "input", "stdin"}) do why[k] = "io." .. k .. " is standard input, which scripts do not have" end
-  for _, k in ipairs({"write", "output", "stdout", "stderr"}) do
-    why[k] = "io." .. k .. " is standard output, which scripts do not have: use print(...), or io.open(name, \"a\")"
-  end
-  return setmetatable(io, {__metatable = "io", __index = function(_, k)
-    if why[k] then error(why[k], 0) end
-    return nil
-  end})
-end
-
+%%IO%%
 local missing = {}
 if fopen then env.io = make_io(fopen, fwrite, fclose) end
 for _, name in ipairs(absent) do
@@ -422,7 +260,7 @@ local function exists(name) return type(rawget(env, name)) == "function" end
 return run_file, call, exists
 """
 
-_SETUP = _SETUP.replace("%%PATTERNS%%", PATTERN_GUARD)
+_SETUP = _SETUP.replace("%%PATTERNS%%", PATTERN_GUARD).replace("%%IO%%", IO_LUA)
 _POSITION = re.compile(r"lua#(\d+):(\d+):\s*")
 
 
