@@ -174,18 +174,18 @@ def test_sweep_writes_results_and_charts(sweep_rows, tmp_path):
 
 def test_error_budget_sentence_and_choice(sweep_rows):
     rows = list(sweep_rows.values())
-    pick, why = budget.choose(rows, steps=2.0, needs_ground=False)  # the sky alone
+    pick, why = budget.pick(rows, steps=2.0, needs_ground=False)  # the sky alone
     assert pick["method"] == "bruneton"
     assert "single scattering is at best" in why and "needs multiple scattering" in why
-    pick, why = budget.choose(rows, steps=2.0, needs_ground=True)
+    pick, why = budget.pick(rows, steps=2.0, needs_ground=True)
     assert pick["method"] == "bruneton"
     assert "left out: unity-r10" in why  # its ground is not measured and the view shows ground
-    pick, why = budget.choose(rows, steps=30.0, needs_ground=False)  # the sky alone, a loose budget
+    pick, why = budget.pick(rows, steps=30.0, needs_ground=False)  # the sky alone, a loose budget
     assert pick["amortised_ms"] == min(r["amortised_ms"] for r in rows if budget.within(r, 30.0, None, False))
-    pick, why = budget.choose(rows, steps=0.0, relative=1e-9)
+    pick, why = budget.pick(rows, steps=0.0, relative=1e-9)
     assert pick is None and "no configuration is within" in why
     skyless = [dict(r, rel_rmse=None, sky_truth_rel_rmse=None) for r in rows]  # a view with no sky pixels
-    pick, why = budget.choose(skyless, steps=0.0, needs_ground=False)
+    pick, why = budget.pick(skyless, steps=0.0, needs_ground=False)
     assert pick is None and "its sky not measured" in why
 
 
@@ -199,7 +199,7 @@ def test_error_budget_choice_rerendered_is_within_budget(tmp_path, capsys):
     rows, skipped, needs_ground = budget.search(project, "rising", (24, 24), steps=16.0, quick=True, workers=2,
                                                 progress=False)
     assert needs_ground and not skipped
-    pick, why = budget.choose(rows, steps=16.0, needs_ground=True)
+    pick, why = budget.pick(rows, steps=16.0, needs_ground=True)
     assert pick is not None and pick["method"] == "hillaire" and pick["max_8bit_step"] <= 16
     ok = [r for r in rows if budget.within(r, 16.0, None, True)]
     assert pick["amortised_ms"] == min(r["amortised_ms"] for r in ok)

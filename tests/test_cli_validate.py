@@ -99,7 +99,7 @@ def test_validate_good_project(tmp_path, capsys, monkeypatch):
     assert rc == 0
     assert "ok" in out
     assert out.startswith("p.xml: ok")
-    assert "project 'Tiny'" in out and "1 pipeline(s), 1 pass(es)" in out and "0 warning(s)" in out
+    assert "project 'Tiny'" in out and "1 pipeline(s) (main (active)), 1 pass(es)" in out and "0 warning(s)" in out
     assert err == ""
 
 
@@ -268,3 +268,38 @@ def test_comparing_capture_folders_needs_no_opengl(tmp_path):
             "tolerance=1e-2)\nprint(r.exit_code, 'moderngl' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=60)
     assert out.stdout.split() == ["0", "False"], out.stderr
+
+
+def test_a_typo_in_an_option_shows_that_commands_usage(capsys):
+    assert main(["validate", "p.xml", "--strcit"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: nauscat validate") and "unrecognized arguments: --strcit" in err
+
+
+def test_output_into_a_missing_folder_is_made_by_every_command(tmp_path, monkeypatch):
+    """One rule for -o: render (like capture, diff, reference) makes the folders it names."""
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path, GOOD)
+    assert main(["render", "p.xml", "-o", "new/deeper/o.png", "--size", "4x4"]) == 0
+    assert (tmp_path / "new" / "deeper" / "o.png").is_file()
+    assert main(["capture", "p.xml", "-o", "other/cap", "--size", "4x4"]) == 0
+    assert (tmp_path / "other" / "cap" / "manifest.json").is_file()
+
+
+def test_debug_prints_the_traceback_of_an_internal_error_in_the_watched_child(capfd, monkeypatch):
+    """NAUSCAT_DEBUG=1 prints the traceback, as the help says, also from the child process that runs
+    the command (its exit drops what is raised); without it, one line."""
+    from nauscat.cli import commands
+
+    def broken(args, options):
+        return 1 // 0
+
+    monkeypatch.setitem(commands.COMMANDS, "validate", broken)
+    monkeypatch.setenv("NAUSCAT_DEBUG", "1")
+    assert main(["validate", "p.xml"], isolate=True) == 70
+    err = capfd.readouterr().err
+    assert "Traceback (most recent call last)" in err and "ZeroDivisionError" in err
+    monkeypatch.delenv("NAUSCAT_DEBUG")
+    assert main(["validate", "p.xml"], isolate=True) == 70
+    err = capfd.readouterr().err
+    assert "internal error: ZeroDivisionError" in err and "Traceback" not in err

@@ -86,10 +86,14 @@ def test_reference_layout_scores_a_ports_sky_ground_and_output(tmp_path, capsys,
     # and its output within 0.02 (linear radiance; 8-bit output as a fraction): measured at most
     # 0.0065, 0.0019 and 1/255 over the pixels one in from the horizon
     code = main(["diff", str(ref), project + "#rising", "-D", "GROUND_TEXTURE=0", "--tolerance", "0.02",
-                 "--no-flip"])
+                 "--no-flip", "-o", str(tmp_path / "report")])  # the report too: RGB reference, RGBA port
     out = capsys.readouterr().out
+    import re
+
+    assert "None" not in out and re.search(r"^sky\s+~ skyDepth\s+idle", out, re.M)  # the port's depth: not in the layout
+    assert (tmp_path / "report" / "report.html").exists() and (tmp_path / "report" / "images" / "sky-sky-diff.png").exists()
     rows = {r[0]: r for r in (line.split() for line in out.splitlines()) if r[:1] in (["sky"], ["ground"], ["tonemap"])
-            and r[1] != "None"}
+            and r[1] != "~"}
     assert [rows[p][1:3] for p in ("sky", "ground", "tonemap")] == [["sky", "pass"], ["ground", "pass"],
                                                                     ["output", "pass"]], out
     assert code == 1  # the port's LUT passes are one-sided: warnings, no failure

@@ -13,13 +13,13 @@ import sys
 
 from .messages import (EXIT_BAD_INPUT, EXIT_GL, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_OK, EXIT_TIMEOUT,  # noqa: F401
                        print_diagnostics, say)
-from .parser import build_parser
+from .parser import build_parser, parse
 
 
 def main(argv: list[str] | None = None, *, isolate: bool = False) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parse(parser, argv)
     except SystemExit as exc:  # argparse has printed why; give the code back to callers of main()
         return int(exc.code or 0)
     if args.version:
@@ -53,10 +53,10 @@ def run(args) -> int:
 
 def _run(args) -> int:
     from ..errors import NauscatError
-    from .commands import COMMANDS
+    from .commands import COMMANDS, options_of
 
     try:
-        return COMMANDS[args.command](args)
+        return COMMANDS[args.command](args, options_of(args))
     except NauscatError as exc:
         print_diagnostics(exc.diagnostics)
         n = len(exc.errors)
@@ -75,7 +75,10 @@ def _run(args) -> int:
         return EXIT_BAD_INPUT
     except Exception as exc:  # a bug in nauscat: say so plainly instead of a traceback
         if os.environ.get("NAUSCAT_DEBUG"):
-            raise
+            import traceback
+
+            traceback.print_exc()  # printed here: a watched child ends with os._exit, which drops what is raised
+            return EXIT_INTERNAL
         say(f"internal error: {type(exc).__name__}: {exc} (set NAUSCAT_DEBUG=1 for a traceback; please report it)",
             err=True)
         return EXIT_INTERNAL

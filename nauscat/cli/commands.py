@@ -12,23 +12,32 @@ from .messages import EXIT_OK, print_diagnostics, say
 _print_diagnostics = print_diagnostics
 
 
-def _load(source: str, args, **kw):
-    """A project as the command line asks: PROJECT.xml#PIPELINE or --pipeline, -D defines, the
-    folders it may read outside its own, the studies' lints. Sets args.pipeline."""
-    from ..project.loader import load, split_pipeline
+def options_of(args):
+    """The one options value of a command line: -D, --lenient, --strict, --allow-outside, --allow-scripts
+    and the studies' lints (commands without some of these options get the defaults)."""
+    from ..project.options import LoadOptions
     from ..studies import lints
 
-    path, pipeline = split_pipeline(source)
-    if pipeline and getattr(args, "pipeline", None) and pipeline != args.pipeline:
-        raise NauscatError(f"{source} names pipeline '{pipeline}' but --pipeline says '{args.pipeline}': give one")
-    args.pipeline = pipeline or getattr(args, "pipeline", None)
-    kw.setdefault("lenient", getattr(args, "lenient", False))
-    kw.setdefault("strict", getattr(args, "strict", False))
-    project = load(path, defines=dict(args.define), lints=lints.ALL, allow_outside=args.allow_outside, **kw)
-    if args.pipeline and args.pipeline not in [p.name for p in project.pipelines]:
-        names = ", ".join(p.name for p in project.pipelines)
-        raise NauscatError(f"pipeline '{args.pipeline}' is not defined; pipelines: {names}")
-    return project
+    return LoadOptions.of(getattr(args, "define", ()), getattr(args, "lenient", False), getattr(args, "strict", False),
+                          getattr(args, "allow_outside", ()), getattr(args, "allow_scripts", False), lints.ALL)
+
+
+def target_of(args, source: str | None = None):
+    """PROJECT.xml#PIPELINE (the command's project, or `source`) with --pipeline."""
+    from ..project.options import Target
+
+    return Target.parse(args.project if source is None else source, getattr(args, "pipeline", None))
+
+
+def output_parent(path: str) -> str:
+    """The one rule for -o: the folders it names are made as needed (render, capture, diff, reference,
+    bench and stability alike)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as exc:
+        raise NauscatError(f"cannot make the folder {folder} for {path}: {exc.strerror}") from None
+    return path
 
 
 def _scripts_note(project) -> str | None:
@@ -42,28 +51,30 @@ def _scripts_note(project) -> str | None:
     return (f"this project runs scripts: {names}; render, capture and diff run them only with --allow-scripts")
 
 
-def cmd_validate(args) -> int:
+def cmd_validate(args, options) -> int:
     from ..project.plan import make_plan
 
-    project = _load(args.project, args)
+    project = target_of(args).load(options)
     graph = [d for pl in project.pipelines for d in make_plan(project, pl.name).diagnostics]
     _print_diagnostics(project.diagnostics + graph)
     note = _scripts_note(project)
     if note:
         say(note)
     passes = sum(len(p.passes) for p in project.pipelines)
-    say(f"{args.project}: ok — project '{project.name}', {len(project.pipelines)} pipeline(s), {passes} pass(es), "
+    names = ", ".join(p.name + (" (active)" if p.name == project.active_pipeline else "") for p in project.pipelines)
+    say(f"{args.project}: ok — project '{project.name}', {len(project.pipelines)} pipeline(s) ({names}), {passes} pass(es), "
           f"{len(project.libraries) - 1} material librar{'y' if len(project.libraries) == 2 else 'ies'}, "
           f"{len(project.warnings) + len(graph)} warning(s)")
     return EXIT_OK
 
 
-def cmd_plan(args) -> int:
+def cmd_plan(args, options) -> int:
     from ..project.plan import make_plan
 
-    project = _load(args.project, args)
+    target = target_of(args)
+    project = target.load(options)
     _print_diagnostics(project.diagnostics)
-    plan = make_plan(project, args.pipeline)
+    plan = make_plan(project, target.pipeline)
     _print_diagnostics(plan.diagnostics)
     note = _scripts_note(project)
     if note:
@@ -72,7 +83,7 @@ def cmd_plan(args) -> int:
     return EXIT_OK
 
 
-def cmd_render(args) -> int:
+def cmd_render(args, options) -> int:
     from ..files import write_png
     from ..images import to_display
     from ..progress import Progress
@@ -83,25 +94,28 @@ def cmd_render(args) -> int:
     if args.output and not args.output.lower().endswith(".png"):
         raise NauscatError(f"output '{args.output}' must be a .png file")
     t0 = time.perf_counter()
-    project = _load(args.project, args)
+    target = target_of(args)
     if args.error_budget is not None:
-        chosen, defines = _budget_choice(args, project)
-        if os.path.realpath(chosen) != os.path.realpath(project.path):
-            args.define = []  # another method of the folder: its own constants, the choice's settings
-        args.define = list({**dict(args.define), **defines}.items())
-        project = _load(chosen, args)
+        from ..studies import budget
+
+        choice = budget.choose(target, options, size=args.size, steps=args.error_budget,
+                               quick=args.budget_sweep == "quick")
+        say(f"error budget: chose {choice.reason}", err=True)
+        project, target = choice.project, target.with_pipeline(choice.pipeline)
+    else:
+        project = target.load(options)
     keep = ()
     if args.target:
         try:
-            target = project.find_attachment(args.target)
+            found = project.find_attachment(args.target)
         except KeyError as exc:
             raise NauscatError(str(exc.args[0])) from None
-        if target is None:
+        if found is None:
             raise NauscatError(f"--target '{args.target}' is not a render-target attachment; attachments: "
                                f"{', '.join(project.attachments()) or '(none)'}")
-        keep = (target,)
+        keep = (found,)
     runtime = Runtime(project, size=args.size, backend="window" if args.window else "egl",
-                      pipeline=args.pipeline, keep=keep, allow_scripts=args.allow_scripts)
+                      pipeline=target.pipeline, keep=keep, allow_scripts=options.allow_scripts)
     runtime.frame_time = args.frame_time
     if args.save_folder:
         if not os.path.isdir(args.save_folder):
@@ -113,13 +127,10 @@ def cmd_render(args) -> int:
             # with -o: show --frames frames, then save what the window shows; without: until closed
             runtime.run_window(args.frames if args.output else None)
         else:
-            bar = Progress(args.frames, "render", delay=2.0) if args.frames > 1 else None  # when it takes a while
-            for frame in range(args.frames):
-                runtime.render(1)
-                if bar:
-                    bar.update(frame + 1)
-            if bar:
-                bar.close()
+            with Progress(args.frames, "render", delay=2.0, show=args.frames > 1) as bar:  # when it takes a while
+                for _ in range(args.frames):
+                    runtime.render(1)
+                    bar.step()
         if args.output:
             image = runtime.read(keep[0] if keep else "output")
             if args.size and keep and image.shape[1::-1] != tuple(args.size):
@@ -127,7 +138,7 @@ def cmd_render(args) -> int:
                                   f"render target has a fixed SIZE of {image.shape[1]}x{image.shape[0]}", None)
             # the default framebuffer as a window shows it (opaque RGB) unless --alpha; a target named
             # with --target is written as it is, alpha included
-            write_png(args.output, to_display(image, depth=bool(keep) and keep[0].endswith("Depth"),
+            write_png(output_parent(args.output), to_display(image, depth=bool(keep) and keep[0].endswith("Depth"),
                                               keep_alpha=bool(keep) or args.alpha))
         _print_diagnostics(project.diagnostics + runtime.diagnostics)
         renderer = runtime.ctx.info["GL_RENDERER"]
@@ -140,34 +151,19 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
-def _budget_choice(args, project) -> tuple[str, dict]:
-    """The project file (a method of the project's folder) and defines of the cheapest configuration
-    within the error budget of the project's physics."""
-    from ..studies import budget
-
-    pipeline = args.pipeline or project.active_pipeline
-    size = args.size or (project.width, project.height)
-    pick, why, _ = budget.decide(project, pipeline, size, steps=args.error_budget, quick=args.budget_sweep == "quick")
-    if pick is None:
-        raise NauscatError(f"--error-budget {args.error_budget:g}: {why}")
-    say(f"error budget: chose {why}", err=True)
-    config = budget.config_of(pick)
-    return config.project, config.defines()
-
-
-def cmd_bench(args) -> int:
+def cmd_bench(args, options) -> int:
     from ..studies import bench
 
-    scenes = ("earth-from-space", "sunrise") if args.scene == "all" else (args.scene,)
     plan = bench.QUICK if args.quick else bench.FULL
-    configs, skipped = bench.plan(scenes, quick=args.quick, sizes=[args.size] if args.size else None,
-                                  projects=args.projects)
+    scenes = bench.scenes(args.projects) if args.scene == "all" else (args.scene,)
+    configs, skipped = bench.plan(scenes, quick=args.quick, sizes=args.sizes, projects=args.projects,
+                                  options=options)
     meta = bench.machine()
     meta.update(quick=args.quick, configurations=len(configs), workers=args.workers, dask=args.dask,
                 not_methods=bench.skipped_note(skipped))
     t0 = time.perf_counter()
     results = bench.run_sweep(configs, args.frames or plan["frames"], plan["warmup"], workers=args.workers,
-                              dask_address=args.dask, quick=args.quick)
+                              dask_address=args.dask, quick=args.quick, options=options)
     meta["seconds"] = time.perf_counter() - t0
     paths = bench.write_results(results, args.output, meta)
     say(bench.front_table(results))
@@ -176,11 +172,11 @@ def cmd_bench(args) -> int:
     return EXIT_OK
 
 
-def cmd_stability(args) -> int:
+def cmd_stability(args, options) -> int:
     from ..studies import stability
 
     t0 = time.perf_counter()
-    results = stability.run(quick=args.quick, workers=args.workers, projects=args.projects)
+    results = stability.run(quick=args.quick, workers=args.workers, projects=args.projects, options=options)
     out = stability.write(results, args.output)
     say(f"{'port':<16}{'points':>7}{'NaN/Inf':>9}{'worst rel. RMSE':>17}{'in the fit':>12}{'switch jump':>13}")
     for port, s in out["summary"].items():
@@ -196,7 +192,7 @@ def cmd_stability(args) -> int:
     return EXIT_OK
 
 
-def cmd_info(args) -> int:
+def cmd_info(args, options) -> int:
     from ..render.gl.context import create_standalone, egl_devices
 
     ctx = create_standalone()
@@ -214,13 +210,14 @@ def cmd_info(args) -> int:
     return EXIT_OK
 
 
-def cmd_capture(args) -> int:
+def cmd_capture(args, options) -> int:
     from ..captures import save
     from ..render.execution.capture import capture
 
-    project = _load(args.project, args)
-    cap = capture(project, size=args.size, frames=args.frames, pipeline=args.pipeline,
-                  allow_scripts=args.allow_scripts)
+    target = target_of(args)
+    project = target.load(options)
+    cap = capture(project, size=args.size, frames=args.frames, pipeline=target.pipeline,
+                  allow_scripts=options.allow_scripts)
     manifest = save(cap, args.output)
     ran = [p for p in cap.passes if p.status == "ran"]
     for p in cap.passes:
@@ -260,29 +257,23 @@ def _tolerances(args):
                                fail_percent=args.fail_percent) for k, v in per_pass.items()}
 
 
-def _diff_source(source: str, args):
-    """A diff side: a project (loaded here, with the command line's options) or a path as it is."""
-    from ..project.loader import split_pipeline
-
-    path, _ = split_pipeline(source)
-    if not path.lower().endswith(".xml"):
+def _diff_source(source: str, args, options):
+    """A diff side: a project (loaded here, with the command line's options) and its pipeline, or a
+    capture folder or .npy image as it is."""
+    target = target_of(args, source)
+    if not target.is_project:
         return source
-    project = _load(source, args)
-    return project, args.pipeline
+    return target.load(options), target.pipeline
 
 
-def cmd_diff(args) -> int:
+def cmd_diff(args, options) -> int:
     from ..comparison import compare, report
 
     tolerance, per_pass = _tolerances(args)
-    pipeline = args.pipeline
-    sides = []
-    for source in (args.a, args.b):
-        args.pipeline = pipeline
-        sides.append(_diff_source(source, args))
+    sides = [_diff_source(source, args, options) for source in (args.a, args.b)]
     result = compare(*sides, size=args.size, frames=args.frames, mapping=args.map, tolerance=tolerance,
                      per_pass=per_pass, flip=not args.no_flip, same_camera=not args.own_cameras,
-                     allow_scripts=args.allow_scripts)
+                     allow_scripts=options.allow_scripts)
     say(result.table())
     from ..comparison.metrics import flip_available
 
@@ -297,7 +288,7 @@ def cmd_diff(args) -> int:
     return result.exit_code
 
 
-def cmd_reference(args) -> int:
+def cmd_reference(args, options) -> int:
     """The physical reference of a project's view: every order (or --orders N), ozone and the ground
     unless left out; OUT.npy (radiance) with OUT.uncertainty.npy, OUT.kind.npy, OUT.display.npy and OUT.json beside
     it (the layout `diff` reads: passes sky, ground and tonemap), written all or nothing."""
@@ -313,25 +304,22 @@ def cmd_reference(args) -> int:
     if not args.output.endswith(".npy"):
         raise NauscatError(f"output '{args.output}' must be a .npy file (OUT.npy; OUT.uncertainty.npy, "
                            "OUT.kind.npy and OUT.json are written beside it)")
-    project = _load(args.project, args)
+    target = target_of(args)
+    project = target.load(options)
     orders = None if args.orders == "all" else int(args.orders)
-    bars: dict[str, Progress] = {}
-
-    def progress(stage, done, total):
-        bar = bars.get(stage) or bars.setdefault(stage, Progress(total, f"reference {stage}", delay=1.0))
-        bar.update(done)
-
     t0 = time.perf_counter()
-    ref = R.reference_image(project, args.pipeline, args.size, args.samples, args.sun_samples, orders=orders,
-                            ozone=not args.no_ozone, ground=not args.no_ground, texture=args.ground_texture,
-                            workers=args.workers, dask_address=args.dask, progress=progress)
+    with Progress(None, "reference", delay=1.0) as bar:  # one bar from the start: the fields, then the tiles
+        ref = R.reference_image(project, target.pipeline, args.size, args.samples, args.sun_samples, orders=orders,
+                                ozone=not args.no_ozone, ground=not args.no_ground, texture=args.ground_texture,
+                                workers=args.workers, dask_address=args.dask, progress=bar.track)
     seconds = time.perf_counter() - t0
     exposure = R.exposure_of(project)
     files = R.layout_paths(args.output)
-    sidecar = R.layout_sidecar(project, args.pipeline, ref, exposure, args.output,
+    sidecar = R.layout_sidecar(project, target.pipeline, ref, exposure, args.output,
                                ozone=not args.no_ozone, ground=not args.no_ground, seconds=seconds)
     arrays = {"radiance": ref.radiance, "uncertainty": ref.uncertainty, "kind": ref.kind.astype(np.uint8),
               "display": R.display_of(ref.radiance, exposure)}
+    output_parent(args.output)
     written = []
     try:
         for key, arr in arrays.items():
@@ -340,7 +328,7 @@ def cmd_reference(args) -> int:
         atomic_write(files["sidecar"], lambda fh: fh.write(json.dumps(sidecar, indent=1).encode()))
         written.append(files["sidecar"])
         if args.png:
-            write_png(args.png, to_display((1.0 - np.exp(-exposure * ref.radiance)).astype(np.float32)))
+            write_png(output_parent(args.png), to_display((1.0 - np.exp(-exposure * ref.radiance)).astype(np.float32)))
     except BaseException:
         for path in written:  # nothing half-written: the layout is whole or absent
             try:

@@ -93,9 +93,9 @@ def _project(p: argparse.ArgumentParser, what: str = "the project") -> None:
     _loading(p)
 
 
-def _loading(p: argparse.ArgumentParser) -> None:
+def _loading(p: argparse.ArgumentParser, whose: str = "of the project") -> None:
     p.add_argument("-D", "--define", type=_define, action="append", default=[], metavar="NAME=VALUE",
-                   help="override a <constant> of the project (repeatable)")
+                   help=f"override a <constant> {whose} (repeatable)")
     p.add_argument("--allow-outside", action="append", default=[], metavar="FOLDER",
                    help="let the project read files in FOLDER, outside its own folder (repeatable)")
     p.add_argument("--lenient", action="store_true",
@@ -103,6 +103,19 @@ def _loading(p: argparse.ArgumentParser) -> None:
                         "as warnings")
     p.add_argument("--strict", action="store_true",
                    help="require well-formed XML, numbers without trailing junk, and files inside the project")
+
+
+def _scenes_folder(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--projects", metavar="FOLDER", help="the scattering scenes (default $NAUSCAT_PROJECTS, the "
+                                                        "checkout's projects/, or ./projects)")
+
+
+def _sizes(text: str) -> list[tuple[int, int]]:
+    out = []
+    for part in text.split(","):
+        part = part.strip()
+        out.append(_size(part) if "x" in part.lower() else _size(f"{part}x{part}"))
+    return out
 
 
 def _running(p: argparse.ArgumentParser) -> None:
@@ -203,28 +216,46 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--dask", metavar="SCHEDULER_ADDRESS", help="run the tiles on a Dask cluster")
     ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
 
-    b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes")
-    b.add_argument("--scene", choices=["earth-from-space", "sunrise", "all"], default="all",
-                   help="which scene's sky-filling view to measure (default all)")
-    b.add_argument("--projects", metavar="FOLDER", help="the scattering scenes (default $NAUSCAT_PROJECTS, the "
-                                                        "checkout's projects/, or ./projects)")
-    b.add_argument("--size", type=_size, help="one image size instead of the sweep's sizes")
-    b.add_argument("--quick", action="store_true", help="a small sweep (4 sample counts, 64x64, 5 frames)")
+    b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes (typically "
+                         "1 min with --quick, 10-20 min in full on two cores)")
+    b.add_argument("--scene", default="all", metavar="SCENE",
+                   help="which scene folder's sky-filling view to measure: a folder of --projects whose methods "
+                        "declare a RENDERER sBenchView (default all of them)")
+    _scenes_folder(b)
+    b.add_argument("--size", type=_size, action="append", dest="sizes", metavar="WxH",
+                   help="an image size instead of the sweep's (repeatable)")
+    b.add_argument("--sizes", type=_sizes, dest="sizes", metavar="N,N,...",
+                   help="square image sizes, e.g. 128,512,1024: the charts and front.md show each")
+    b.add_argument("--quick", action="store_true",
+                   help="a small sweep (each axis's first, middle and last value, 64x64, 3 frames; about a minute)")
     b.add_argument("-o", "--output", required=True, help="folder for results.csv/json, front.md and the charts "
                                                          "(replaced when complete)")
     b.add_argument("--workers", type=_positive, help="processes (default: one per core; llvmpipe threads split)")
     b.add_argument("--dask", metavar="SCHEDULER_ADDRESS", help="run the configurations on a Dask cluster")
     b.add_argument("--frames", type=_positive, help="timed frames per configuration")
-    b.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
+    _loading(b, "of every method that defines it")
+    _running(b)
 
-    st = command("stability", "sweep where the methods fail: maps of error and NaN/Inf")
-    st.add_argument("--quick", action="store_true", help="fewer points, 24x24")
-    st.add_argument("--projects", metavar="FOLDER", help="the scattering scenes (default $NAUSCAT_PROJECTS, the "
-                                                         "checkout's projects/, or ./projects)")
+    st = command("stability", "sweep where the methods fail: maps of error and NaN/Inf (typically 30 s with "
+                              "--quick, 3-5 min in full on two cores)")
+    st.add_argument("--quick", action="store_true", help="fewer points, 24x24 (about 30 s)")
+    _scenes_folder(st)
     st.add_argument("-o", "--output", required=True, help="folder for stability.json and the maps (replaced when "
                                                           "complete)")
     st.add_argument("--workers", type=_positive, help="processes (default: one per core)")
-    st.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
+    _loading(st, "of every port that defines it (the sweep's own values win)")
+    _running(st)
 
     command("info", "print the OpenGL renderer, version and EGL devices")
+    parser.set_defaults(commands=sub.choices)
     return parser
+
+
+def parse(parser: argparse.ArgumentParser, argv):
+    """The arguments; an option the command does not know is reported with that command's usage."""
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        where = args.commands.get(args.command) if args.command else None
+        (where or parser).error(f"unrecognized arguments: {' '.join(extra)}")
+    del args.commands
+    return args

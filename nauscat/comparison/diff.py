@@ -104,8 +104,9 @@ class Comparison:
                 rows.append((p.name, "-", p.status, "", "", "", "", "", ""))
             for o in p.outputs:
                 mt = o.metrics
-                if mt is None:
-                    rows.append((p.name, o.name_a, o.status, "", "", "", "", "", ""))
+                if mt is None:  # an output one side has: named by that side (B's only: "~ NAME")
+                    rows.append((p.name, o.name_a if o.name_a is not None else f"~ {o.name_b}", o.status,
+                                 "", "", "", "", "", ""))
                     continue
                 rows.append((p.name, o.name_a if o.name_a == o.name_b else f"{o.name_a} ~ {o.name_b}", o.status,
                              f"{mt.max_abs:.4g}", f"{mt.mean_abs:.4g}", f"{mt.rmse:.4g}",
@@ -202,11 +203,7 @@ def _compare_pass(pa: PassCapture, pb: PassCapture, mapping: Mapping, per_pass, 
                                                note=f"{label_b}'s pass has no output '{out_b}'"))
             continue
         taken.add(out_b)
-        mask = _mask(pa.masks.get(out_a), pb.masks.get(out_b))
-        if mask is not None and mask.shape == arr_a.shape[:2] == arr_b.shape[:2]:
-            # compare only where a side defines its output (e.g. a reference's sky pixels): both sides'
-            # other pixels count as equal
-            arr_a, arr_b = np.where(mask[..., None], arr_a, 0), np.where(mask[..., None], arr_b, 0)
+        arr_a, arr_b, mask = masked_outputs(pa, pb, out_a, out_b)
         out = _compare_output(out_a, out_b, arr_a, arr_b, tol, flip)
         if mask is not None:
             out.note = "; ".join(x for x in (out.note, f"compared on the {int(mask.sum())} pixels its mask defines")
@@ -214,14 +211,35 @@ def _compare_pass(pa: PassCapture, pb: PassCapture, mapping: Mapping, per_pass, 
         result.outputs.append(out)
     for out_b, arr_b in pb.outputs.items():
         if out_b not in taken:
-            result.outputs.append(OutputResult(None, out_b, ONLY_B, default, shape_b=arr_b.shape,
-                                               note=f"{label_a}'s pass has no output that maps to it"))
+            # a layout (a reference image) lists what it defines: B's other outputs (depths) are not compared
+            layout = pa.pass_class == "layout"
+            result.outputs.append(OutputResult(None, out_b, IDLE if layout else ONLY_B, default, shape_b=arr_b.shape,
+                                               note=f"not in {label_a}'s layout: not compared" if layout else
+                                               f"{label_a}'s pass has no output that maps to it"))
     statuses = [o.status for o in result.outputs]
     for s in (SHAPE, FAIL, WARN, ONLY_A, ONLY_B):
         if s in statuses:
             result.status = s
             break
     return result
+
+
+def masked_outputs(pa, pb, out_a: str, out_b: str):
+    """The two outputs as compared, and the mask (None: every pixel): only where a side defines its
+    output (e.g. a reference's sky pixels), both sides' other pixels counting as equal."""
+    arr_a, arr_b = pa.outputs[out_a], pb.outputs[out_b]
+    mask = _mask(pa.masks.get(out_a), pb.masks.get(out_b))
+    if mask is not None and mask.shape == arr_a.shape[:2] == arr_b.shape[:2]:
+        arr_a, arr_b = np.where(mask[..., None], arr_a, 0), np.where(mask[..., None], arr_b, 0)
+    return arr_a, arr_b, mask
+
+
+def common_channels(arr_a: np.ndarray, arr_b: np.ndarray):
+    """RGBA against RGB (a port's target against a reference image): the channels both have."""
+    if arr_a.ndim == arr_b.ndim == 3 and arr_a.shape[:2] == arr_b.shape[:2] and arr_a.shape[2] != arr_b.shape[2]:
+        channels = min(arr_a.shape[2], arr_b.shape[2])
+        return arr_a[..., :channels], arr_b[..., :channels]
+    return arr_a, arr_b
 
 
 def _mask(a, b):
@@ -237,11 +255,9 @@ def _compare_output(name_a: str, name_b: str, arr_a: np.ndarray, arr_b: np.ndarr
                     flip: bool) -> OutputResult:
     res = OutputResult(name_a, name_b, PASS, tol, shape_a=tuple(arr_a.shape), shape_b=tuple(arr_b.shape),
                        dtype_a=str(arr_a.dtype), dtype_b=str(arr_b.dtype))
-    if arr_a.shape[:2] == arr_b.shape[:2] and arr_a.shape[2] != arr_b.shape[2]:
-        # RGBA against RGB (a port's target against a reference image): compare what both have
-        channels = min(arr_a.shape[2], arr_b.shape[2])
-        arr_a, arr_b = arr_a[..., :channels], arr_b[..., :channels]
-        res.note = f"compared the first {channels} channels ({res.shape_a[2]} against {res.shape_b[2]})"
+    arr_a, arr_b = common_channels(arr_a, arr_b)
+    if arr_a.shape != res.shape_a or arr_b.shape != res.shape_b:
+        res.note = f"compared the first {arr_a.shape[2]} channels ({res.shape_a[2]} against {res.shape_b[2]})"
     if arr_a.shape != arr_b.shape:
         res.status, res.note = SHAPE, f"shapes differ: {arr_a.shape} and {arr_b.shape}"
         return res

@@ -11,7 +11,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 from ..files import write_png, write_text
-from .diff import FAIL, PASS, SHAPE, WARN, Comparison, OutputResult
+from .diff import FAIL, PASS, SHAPE, WARN, Comparison, OutputResult, common_channels, masked_outputs
 from ..images import css_gradient, heat_map, to_display
 from .metrics import error_image
 
@@ -68,7 +68,8 @@ def _pictures(comparison: Comparison, folder: str) -> dict[tuple, dict]:
                 entry["b"] = f"images/{slug}-b.png"
                 write_png(os.path.join(folder, entry["b"]), to_display(pb.outputs[o.name_b], depth))
             if o.metrics is not None:
-                err = error_image(pa.outputs[o.name_a], pb.outputs[o.name_b])
+                arr_a, arr_b, _ = masked_outputs(pa, pb, o.name_a, o.name_b)  # what was compared
+                err = error_image(*common_channels(arr_a, arr_b))
                 finite = err[np.isfinite(err)]
                 vmax = float(finite.max()) if finite.size and finite.max() > 0 else 1.0
                 entry["heat"] = f"images/{slug}-diff.png"

@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import NauscatError
-from ..progress import Progress
+from ..progress import bar_of
+from ..project.options import LoadOptions
 from . import methods as M
 from . import truths
 from .common import projects_folder, worker_init
@@ -28,7 +29,7 @@ REPO_PROJECTS = projects_folder()
 SCENES = {"earth-from-space": "limb", "sunrise": "rising"}  # views where the sky fills much of the frame
 FULL = {"sizes": ((128, 128),), "frames": 20, "warmup": 3, "quick": False}
 QUICK = {"sizes": ((64, 64),), "frames": 5, "warmup": 2, "quick": True}
-PRECOMPUTE_REPEATS = 3
+PRECOMPUTE_REPEATS = 1  # the RUN_ONCE passes are timed once per distinct precomputation (precompute_key)
 AGAINST = ("truth", "single", "numerical", "model")
 
 
@@ -66,29 +67,38 @@ def configurations(project, pipeline: str, size, quick: bool = False) -> list[Co
             for axis, defines in M.settings(project, quick, limit=8 if quick else M.PRODUCT_LIMIT)]
 
 
-def plan(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | None = None,
-         only: tuple[str, ...] | None = None) -> tuple[list[Config], list[M.Skipped]]:
-    """Every configuration of every method of the scenes, and the project files that are not methods."""
-    from ..project.loader import load
+def scenes(projects: str | None = None) -> tuple[str, ...]:
+    """The scene folders the bench measures."""
+    projects_folder(projects, check=True)
+    return tuple(SCENES)
 
+
+def plan(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | None = None,
+         only: tuple[str, ...] | None = None, options: LoadOptions = LoadOptions()
+         ) -> tuple[list[Config], list[M.Skipped]]:
+    """Every configuration of every method of the scenes, and the project files that are not methods.
+    The user's `options` (-D defines, folders, lenient/strict) apply to every method; a define to the
+    methods that define the constant."""
     settings = QUICK if quick else FULL
     folder = projects_folder(projects, check=True)
     configs, skipped = [], []
     for scene in scenes:
+        if scene not in SCENES:
+            raise NauscatError(f"--scene {scene}: not a scene of {folder}; scenes: {', '.join(SCENES)}")
         found, left = M.discover(folder / scene, SCENES[scene])
         skipped += left
         for method in found:
             if only and method.name not in only:
                 continue
-            project = load(method.path)
+            project = options.load(method.path, only_defined=True)
             for size in sizes or settings["sizes"]:
                 configs += configurations(project, SCENES[scene], size, quick)
     return configs, skipped
 
 
 def sweep(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | None = None,
-          only: tuple[str, ...] | None = None) -> list[Config]:
-    return plan(scenes, quick, sizes, projects, only)[0]
+          only: tuple[str, ...] | None = None, options: LoadOptions = LoadOptions()) -> list[Config]:
+    return plan(scenes, quick, sizes, projects, only, options)[0]
 
 
 def cache_dir() -> Path:
@@ -160,7 +170,7 @@ def precompute_time(rt, repeats: int = PRECOMPUTE_REPEATS) -> tuple[float, dict[
     """The RUN_ONCE passes run again on a runtime whose shaders are compiled, each pass timed alone
     (ctx.finish() around it): the median total of `repeats` runs and the median of each pass."""
     once = {p.name for pr in rt.sequence for p in pr.pipeline.passes if p.mode == "RUN_ONCE"}
-    if not once:
+    if not once or repeats < 1:
         return 0.0, {}
     totals, per_pass = [], {}
     for _ in range(repeats):
@@ -172,6 +182,22 @@ def precompute_time(rt, repeats: int = PRECOMPUTE_REPEATS) -> tuple[float, dict[
             if n in once:
                 per_pass.setdefault(n, []).append(s)
     return statistics.median(totals), {n: statistics.median(v) for n, v in per_pass.items()}
+
+
+def precompute_key(project, pipeline: str, size) -> str | None:
+    """What a configuration's precomputation depends on (None: it has none): its pipeline's RUN_ONCE
+    passes, the project's libraries (targets, textures, materials, shaders) and RENDERER values, as
+    loaded with its defines. Configurations with the same key precompute the same work, so the bench
+    times it once for them (a tessellation or a per-frame sample count leaves it unchanged)."""
+    import hashlib
+
+    from .common import stable
+
+    once = [p for p in project.get_pipeline(pipeline).passes if p.mode == "RUN_ONCE"]
+    if not once:
+        return None
+    parts = (stable(once), stable(project.libraries), stable(project.user_values), list(size))
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:20]
 
 
 def _region_errors(port, region, refs: dict, mask, exposure, representable) -> dict:
@@ -191,18 +217,22 @@ def _region_errors(port, region, refs: dict, mask, exposure, representable) -> d
     return out
 
 
-def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int) -> dict:
-    """Render and time one configuration in this process (its own EGL context), measure its errors."""
-    from ..project.loader import load
+def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
+               options: LoadOptions = LoadOptions(), time_precompute: bool = True) -> dict:
+    """Render and time one configuration in this process (on the process's GL context), measure its
+    errors. Without `time_precompute` its RUN_ONCE passes are not timed again (another configuration
+    with the same precomputation times them: run_sweep copies its figures)."""
+    from .common import worker_context
     from ..render.execution.runtime import Runtime
     from .reference import exposure_of
 
-    project = load(config.project, defines=config.defines())
+    project = options.load(config.project, config.defines(), only_defined=True)
     own_exposure = exposure_of(project)  # what its tone-mapped passes hold; the steps use the truth's
     sky_tm, ground_tm = sky_tone_mapped(project), ground_encoding(project)
     model = truths.model_of(project)
-    truth_model = truths.model_of(load(config.project))
-    rt = Runtime(project, size=config.size, pipeline=config.pipeline)
+    truth_model = truths.model_of(options.load(config.project, only_defined=True))
+    rt = Runtime(project, size=config.size, pipeline=config.pipeline, allow_scripts=options.allow_scripts,
+                 ctx=worker_context())
     try:
         if "fGroundTexture" in rt.renderer_values:
             rt.renderer_values["fGroundTexture"] = 0.0  # a uniform albedo, as the reference's ground
@@ -221,7 +251,7 @@ def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int) -> d
             rt.render(1)
             ctx.finish()
             times.append(time.perf_counter() - t0)
-        precompute, per_pass = precompute_time(rt)
+        precompute, per_pass = precompute_time(rt, PRECOMPUTE_REPEATS if time_precompute else 0)
         rt.render(1)
         out = {"sky": rt.read("sky")}
         targets = {t.split("::")[-1] for t in rt.targets()}
@@ -261,34 +291,57 @@ def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int) -> d
 
 # ----------------------------------------------------------------------------------- the sweep
 
-def references_for(configs: list[Config], quick: bool = False, progress: bool = True) -> list[truths.Refs]:
-    """The references of each configuration (computed once per view and model, in this process)."""
-    from ..project.loader import load
-
-    declared, out, seen = {}, [], {}
-    bar = Progress(len(configs), "reference") if progress else None
+def references_for(configs: list[Config], quick: bool = False, progress=True,
+                   options: LoadOptions = LoadOptions()) -> tuple[list[truths.Refs], list[str | None]]:
+    """The references of each configuration (computed once per view and model, in this process) and
+    the key of its precomputation (precompute_key)."""
+    declared, refs, keys, seen = {}, [], [], {}
+    bar = bar_of(progress, len(configs), "bench")
+    bar.stage("references")
     for cfg in configs:
         if cfg.project not in declared:
-            declared[cfg.project] = load(cfg.project)
-        configured = load(cfg.project, defines=cfg.defines())
+            declared[cfg.project] = options.load(cfg.project, only_defined=True)
+        configured = options.load(cfg.project, cfg.defines(), only_defined=True)
         key = (cfg.project, cfg.pipeline, cfg.size, repr(truths.model_of(configured)),
                repr(sorted(configured.user_values.get("RENDERER", {}).items())))
         if key not in seen:
             seen[key] = truths.references(declared[cfg.project], configured, cfg.pipeline, cfg.size,
                                           model_reference=not quick, quick=quick)
-        out.append(seen[key])
-        if bar:
-            bar.step(cfg.label)
-    return out
+        refs.append(seen[key])
+        keys.append(precompute_key(configured, cfg.pipeline, cfg.size))
+        bar.step(cfg.label)
+    bar.close()
+    return refs, keys
 
 
 def run_sweep(configs: list[Config], frames: int, warmup: int, workers: int | None = None,
-              dask_address: str | None = None, progress: bool = True, quick: bool = False,
-              refs: list[truths.Refs] | None = None) -> list[dict]:
-    """Measure every configuration (its references: `refs`, or each method's own physics)."""
-    refs = refs if refs is not None else references_for(configs, quick, progress)
-    jobs = list(zip(configs, refs))
-    bar = Progress(len(jobs), "render") if progress else None
+              dask_address: str | None = None, progress=True, quick: bool = False,
+              refs: list[truths.Refs] | None = None, options: LoadOptions = LoadOptions(),
+              keys: list[str | None] | None = None) -> list[dict]:
+    """Measure every configuration (its references: `refs`, or each method's own physics). `progress`:
+    True (a bar), False, or the caller's Progress to move along."""
+    bar = bar_of(progress, 0, "bench")
+    try:
+        if refs is None:
+            refs, keys = references_for(configs, quick, bar, options)
+        keys = keys if keys is not None else [None] * len(configs)
+        first = {}
+        timed = [keys[i] is None or first.setdefault(keys[i], i) == i for i in range(len(configs))]
+        jobs = [(c, r, frames, warmup, options, t) for c, r, t in zip(configs, refs, timed)]
+        bar.stage("render")
+        bar.add(len(jobs))
+        results = _measure_all(jobs, workers, dask_address, bar)
+    finally:
+        bar.close()
+    for i, key in enumerate(keys):  # the precomputation timed once for its configurations
+        if not timed[i]:
+            twin = results[first[key]]
+            results[i].update(precompute_ms=twin["precompute_ms"], precompute_passes_ms=twin["precompute_passes_ms"],
+                              amortised_ms=results[i]["ms_median"] + twin["precompute_ms"] / AMORTISE_FRAMES)
+    return with_baseline_ratios(results)
+
+
+def _measure_all(jobs: list[tuple], workers, dask_address, bar) -> list[dict]:
     results: list[dict | None] = [None] * len(jobs)
     if dask_address:
         try:
@@ -296,27 +349,24 @@ def run_sweep(configs: list[Config], frames: int, warmup: int, workers: int | No
         except ImportError:
             raise NauscatError("--dask needs the 'distributed' package: pip install 'dask[distributed]'") from None
         with Client(dask_address) as client:
-            futures = client.map(run_config, [c for c, _ in jobs], [r for _, r in jobs],
-                                 [frames] * len(jobs), [warmup] * len(jobs), pure=False)
+            futures = client.map(run_config, *zip(*jobs), pure=False)
             index = {f.key: i for i, f in enumerate(futures)}
             for fut in as_completed(futures):
                 results[index[fut.key]] = fut.result()
-                if bar:
-                    bar.step(results[index[fut.key]]["label"])
-    else:
-        import concurrent.futures as cf
-        import multiprocessing as mp
+                bar.step(results[index[fut.key]]["label"])
+        return results
+    import concurrent.futures as cf
+    import multiprocessing as mp
 
-        workers = workers or max(1, min(len(jobs), os.cpu_count() or 1))
-        threads = max(1, (os.cpu_count() or 1) // workers)
-        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                    initializer=worker_init, initargs=(threads, os.getpid())) as pool:
-            futures = {pool.submit(run_config, c, r, frames, warmup): i for i, (c, r) in enumerate(jobs)}
-            for fut in cf.as_completed(futures):
-                results[futures[fut]] = fut.result()
-                if bar:
-                    bar.step(results[futures[fut]]["label"])
-    return with_baseline_ratios(results)
+    workers = workers or max(1, min(len(jobs), os.cpu_count() or 1))
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                initializer=worker_init, initargs=(threads, os.getpid())) as pool:
+        futures = {pool.submit(run_config, *job): i for i, job in enumerate(jobs)}
+        for fut in cf.as_completed(futures):
+            results[futures[fut]] = fut.result()
+            bar.step(results[futures[fut]]["label"])
+    return results
 
 
 def with_baseline_ratios(results: list[dict]) -> list[dict]:

@@ -20,18 +20,22 @@ import hashlib
 import json
 from pathlib import Path
 
+from typing import NamedTuple
+
 from ..errors import NauscatError
+from ..progress import bar_of
 from ..project import model as m
+from ..project.options import LoadOptions, Target
 from . import bench, cache, truths
 from . import methods as M
 
 ROUNDS = 4  # refinement rounds after the first set
 
 
-def candidates(project: m.Project, pipeline: str) -> tuple[list, list[M.Skipped]]:
-    """The methods of the project's folder that see the same view, loaded (the project first)."""
-    from ..project.loader import load
-
+def candidates(project: m.Project, pipeline: str, options: LoadOptions = LoadOptions()
+               ) -> tuple[list, list[M.Skipped]]:
+    """The methods of the project's folder that see the same view, loaded with the user's options
+    (the project first)."""
     found, skipped = M.discover(Path(project.path).parent, pipeline)
     own = str(Path(project.path).resolve())
     if not any(meth.path == own for meth in found):
@@ -41,7 +45,7 @@ def candidates(project: m.Project, pipeline: str) -> tuple[list, list[M.Skipped]
                            "project's physics, so it must be one")
     out = []
     for meth in sorted(found, key=lambda x: x.path != own):
-        loaded = load(meth.path)
+        loaded = options.load(meth.path, only_defined=True)
         if truths.same_view(loaded, project, pipeline):
             out.append((meth, loaded))
         else:
@@ -49,13 +53,14 @@ def candidates(project: m.Project, pipeline: str) -> tuple[list, list[M.Skipped]
     return out, skipped
 
 
-def _key(project: m.Project, pipeline: str, size, quick: bool) -> str:
+def cache_key(project: m.Project, pipeline: str, size, quick: bool, options: LoadOptions = LoadOptions()) -> str:
     from ..captures import file_hash
 
     folder = Path(project.path).parent
     files = sorted(str(p) for p in folder.glob("*.xml")) + sorted(str(p) for p in folder.glob("*.mlib"))
     hashes = [file_hash(f) for f in files] + [file_hash(f) for f in project.files]
     return hashlib.sha256(json.dumps([str(Path(project.path).resolve()), hashes, pipeline, list(size), quick,
+                                      list(options.defines), list(options.allow_outside),
                                       repr(truths.resolution(quick)),
                                       cache.code_version("studies/*.py", "physics/*.py")]).encode()).hexdigest()[:20]
 
@@ -66,18 +71,21 @@ def _config(meth, loaded, pipeline, size, defines) -> bench.Config:
                         M.label(meth.name, defines, loaded), "", base)
 
 
-def _measure(configs, project, pipeline, size, quick, workers, progress) -> list[dict]:
-    from ..project.loader import load
-
+def _measure(configs, project, pipeline, size, quick, workers, bar, options: LoadOptions) -> list[dict]:
     if not configs:
         return []
-    refs = []
+    refs, keys = [], []
+    bar.add(len(configs))
+    bar.stage("references")
     for cfg in configs:
-        refs.append(truths.references(load(cfg.project), load(cfg.project, defines=cfg.defines()), pipeline, size,
+        configured = options.load(cfg.project, cfg.defines(), only_defined=True)
+        refs.append(truths.references(options.load(cfg.project, only_defined=True), configured, pipeline, size,
                                       model_reference=not quick, quick=quick, truth=project))
+        keys.append(bench.precompute_key(configured, pipeline, size))
+        bar.step(cfg.label)
     plan = bench.QUICK if quick else bench.FULL
-    return bench.run_sweep(configs, plan["frames"], plan["warmup"], workers=workers, progress=progress,
-                           quick=quick, refs=refs)
+    return bench.run_sweep(configs, plan["frames"], plan["warmup"], workers=workers, progress=bar,
+                           quick=quick, refs=refs, options=options, keys=keys)
 
 
 def within(row: dict, steps: float | None, relative: float | None, needs_ground: bool) -> bool:
@@ -102,20 +110,24 @@ def within(row: dict, steps: float | None, relative: float | None, needs_ground:
 
 
 def search(project: m.Project, pipeline: str, size, steps: float | None = 1.0, relative: float | None = None,
-           quick: bool = False, workers=None, progress: bool = True) -> tuple[list[dict], list[M.Skipped], bool]:
+           quick: bool = False, workers=None, progress=True, options: LoadOptions = LoadOptions()
+           ) -> tuple[list[dict], list[M.Skipped], bool]:
     """The rows measured for this view (from the cache, and what the search adds), the methods left
-    out, and whether the view shows ground pixels."""
-    from ..project.loader import load
+    out, and whether the view shows ground pixels. `progress`: True, False or the caller's Progress."""
+    with bar_of(progress, 0, "error budget") as bar:
+        return _search(project, pipeline, size, steps, relative, quick, workers, bar, options)
 
-    found, skipped = candidates(project, pipeline)
-    path = cache.cache_dir() / f"budget-{_key(project, pipeline, size, quick)}.json"
+
+def _search(project, pipeline, size, steps, relative, quick, workers, bar, options):
+    found, skipped = candidates(project, pipeline, options)
+    path = cache.cache_dir() / f"budget-{cache_key(project, pipeline, size, quick, options)}.json"
     rows = json.loads(path.read_text()) if path.exists() else []
     seen = {(r["project"], tuple(map(tuple, r["tuned"]))) for r in rows}
 
     def run(configs):
         new = [c for c in configs if (c.project, c.tuned) not in seen]
         new = list({(c.project, c.tuned): c for c in new}.values())
-        measured = _measure(new, project, pipeline, size, quick, workers, progress)
+        measured = _measure(new, project, pipeline, size, quick, workers, bar, options)
         for r in measured:
             seen.add((r["project"], tuple(map(tuple, r["tuned"]))))
         rows.extend(json.loads(json.dumps(measured, default=str)))  # the cached form
@@ -132,7 +144,8 @@ def search(project: m.Project, pipeline: str, size, steps: float | None = 1.0, r
     truth_kind = truths.load(truths.references(project, project, pipeline, size, False, quick).truth)["kind"]
     needs_ground = bool(truths.masks(truth_kind)["ground"].any())
     axes = {meth.path: (meth, loaded, M.axes(loaded, quick)) for meth, loaded in found}
-    for _ in range(ROUNDS):
+    for round_ in range(ROUNDS):
+        bar.stage(f"refinement {round_ + 1}")
         todo = []
         for meth_path, (meth, loaded, ax) in axes.items():
             mine = [r for r in rows if r["project"] == meth_path and within(r, steps, relative, needs_ground)]
@@ -153,7 +166,7 @@ def _best(rows, key="max_8bit_step"):
     return min(rows, key=lambda r: r[key]) if rows else None
 
 
-def choose(rows: list[dict], steps: float | None = 1.0, relative: float | None = None, needs_ground: bool = True,
+def pick(rows: list[dict], steps: float | None = 1.0, relative: float | None = None, needs_ground: bool = True,
            own: dict | None = None, skipped=(), view: str = "") -> tuple[dict | None, str]:
     """The cheapest row within budget, and a sentence saying why: which model the view needs (single
     or multiple scattering, Mie, ozone), what the project as written gives, what was left out."""
@@ -213,12 +226,35 @@ def _model_steps(row) -> str:
 
 
 def decide(project: m.Project, pipeline: str, size, steps: float | None = 1.0, relative: float | None = None,
-           quick: bool = False, workers=None, progress: bool = True) -> tuple[dict | None, str, list[dict]]:
+           quick: bool = False, workers=None, progress=True, options: LoadOptions = LoadOptions()
+           ) -> tuple[dict | None, str, list[dict]]:
     """Measure (or read from the cache) and choose: (the row, the sentence, every row measured)."""
-    rows, skipped, needs_ground = search(project, pipeline, size, steps, relative, quick, workers, progress)
+    rows, skipped, needs_ground = search(project, pipeline, size, steps, relative, quick, workers, progress, options)
     own = {"project": str(Path(project.path).resolve()), "tuned": M.own_setting(project)}
-    pick, why = choose(rows, steps, relative, needs_ground, own, skipped, view=f"{pipeline} {size[0]}x{size[1]}")
-    return pick, why, rows
+    row, why = pick(rows, steps, relative, needs_ground, own, skipped, view=f"{pipeline} {size[0]}x{size[1]}")
+    return row, why, rows
+
+
+class Choice(NamedTuple):
+    project: m.Project  # the chosen method, loaded with the user's options and the choice's defines
+    defines: dict[str, float]  # the choice's settings of its tunables
+    reason: str  # why, in words
+    pipeline: str  # the view measured (the target's pipeline, or the project's active one)
+
+
+def choose(target: Target, options: LoadOptions = LoadOptions(), size=None, steps: float | None = 1.0,
+           relative: float | None = None, quick: bool = False, workers=None, progress=True) -> Choice:
+    """The study's entry (`render --error-budget`): the cheapest configuration of the methods of the
+    target's folder within the budget of the target's physics, loaded once, ready to render."""
+    project = target.load(options)
+    pipeline = target.pipeline or project.active_pipeline
+    size = tuple(size or (project.width, project.height))
+    row, why, _ = decide(project, pipeline, size, steps, relative, quick, workers, progress, options)
+    if row is None:
+        raise NauscatError(f"--error-budget {steps:g}: {why}")
+    config = config_of(row)
+    chosen = options.load(config.project, config.defines(), only_defined=True)
+    return Choice(chosen, config.defines(), why, pipeline)
 
 
 def config_of(row: dict) -> bench.Config:

@@ -52,6 +52,19 @@ def _colours(results):
     return {n: PALETTE[i % len(PALETTE)] for i, n in enumerate(names)}
 
 
+def _number_front(ax, front: list[dict], error: str) -> None:
+    """Number the front's points on the chart and list the numbers' labels in a corner (labels
+    written at the points overlap where the front is dense, as at Bruneton's)."""
+    if not front:
+        return
+    for i, r in enumerate(front, 1):
+        ax.annotate(str(i), (r["amortised_ms"], max(r[error], 1e-5)), fontsize=7, xytext=(3, 3),
+                    textcoords="offset points", color="#000", weight="bold")
+    key = "\n".join(f"{i}: {r['label']}" for i, r in enumerate(front, 1))
+    ax.text(0.01, 0.01, "Pareto front:\n" + key, transform=ax.transAxes, fontsize=6, va="bottom", ha="left",
+            color="#333", bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "#ccc"})
+
+
 def charts(results: list[dict], folder: str) -> dict[str, str]:
     import matplotlib
 
@@ -77,10 +90,8 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
                 for r, y in zip(mine, ys):  # the precomputation: from the bare frame to the amortised cost
                     if r["precompute_ms"] > 0:
                         ax.plot([r["ms_median"], r["amortised_ms"]], [y, y], color=colour, lw=0.8, alpha=0.6)
-            for r in pareto_front(pts, error):
-                ax.annotate(r["label"], (r["amortised_ms"], max(r[error], 1e-5)), fontsize=6.5, xytext=(3, 3),
-                            textcoords="offset points", color="#333")
             front = pareto_front(pts, error)
+            _number_front(ax, front, error)
             ax.step([r["amortised_ms"] for r in front], [max(r[error], 1e-5) for r in front], where="post",
                     color="k", lw=1.2, label="Pareto front", zorder=2)
             base = next((r for r in rows if is_baseline(r)), None)
@@ -105,9 +116,13 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
     for row, key in zip(axes, keys):
         rows = groups(results)[key]
         for ax, region in zip(row, REGIONS):
+            unsplit = sorted({r["method"] for r in rows if r.get("model_reference") == "truth"
+                              and r.get(f"{region}_numerical_rel_rmse") is not None})
             for method, colour in colours.items():
+                # a method whose model the reference takes as the truth's (every order: Hillaire's
+                # approximation) has no model error of its own to show: left out, named below
                 mine = [r for r in rows if r["method"] == method and r.get(f"{region}_numerical_rel_rmse") is not None
-                        and r.get(f"{region}_model_rel_rmse") is not None]
+                        and r.get(f"{region}_model_rel_rmse") is not None and r.get("model_reference") != "truth"]
                 if mine:
                     ax.scatter([max(r[f"{region}_numerical_rel_rmse"], 1e-5) for r in mine],
                                [max(r[f"{region}_model_rel_rmse"], 1e-5) for r in mine], c=colour, label=method, s=24)
@@ -120,8 +135,12 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
             ax.set_ylabel("model error: that model against the truth")
             ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: the {region}")
             ax.grid(True, which="both", alpha=0.3)
+            if unsplit:
+                ax.text(0.02, 0.98, f"not split: {', '.join(unsplit)} (their model is every order, which the "
+                        "reference computes as the truth: all their error shows as numerical, in error_vs_time.png)",
+                        transform=ax.transAxes, ha="left", va="top", fontsize=6.5, color="#555", wrap=True)
             if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=7)
+                ax.legend(fontsize=7, loc="lower right")
             else:
                 ax.text(0.5, 0.5, f"no {region} measured", transform=ax.transAxes, ha="center", color="#999")
     fig.tight_layout()

@@ -62,3 +62,35 @@ def worker_init(threads: int, parent: int | None = None) -> None:
     if parent is not None:
         end_with_parent(parent)
     os.environ["LP_NUM_THREADS"] = str(threads)
+
+
+_CONTEXT = None
+
+
+def worker_context():
+    """The GL context of this process, made on first use and shared by every runtime the process
+    builds (a study's worker renders many configurations: one context, not one each)."""
+    global _CONTEXT
+    if _CONTEXT is None:
+        from ..render.gl.context import create_standalone
+
+        _CONTEXT = create_standalone()
+    return _CONTEXT
+
+
+def stable(obj):
+    """A value's content as nested tuples of plain values, for hashing (source locations left out)."""
+    import dataclasses
+    from types import MappingProxyType
+
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return (type(obj).__name__,) + tuple((f.name, stable(getattr(obj, f.name)))
+                                             for f in dataclasses.fields(obj) if f.name not in ("loc", "explicit"))
+    if isinstance(obj, (dict, MappingProxyType)):
+        return tuple(sorted((str(k), stable(v)) for k, v in obj.items()))
+    if isinstance(obj, (list, tuple, set, frozenset)):
+        items = [stable(v) for v in obj]
+        return tuple(sorted(items, key=repr)) if isinstance(obj, (set, frozenset)) else tuple(items)
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return obj
+    return type(obj).__name__

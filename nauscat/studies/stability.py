@@ -27,13 +27,18 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .bench import error_metrics, linear_sky, sky_tone_mapped
-from .common import erode, projects_folder, sky_mask, worker_init
+from . import methods as M
+from .common import erode, projects_folder, sky_mask, worker_context, worker_init
 
-PORTS = {"unity": "unity.xml", "unity-perpixel": "unity-perpixel.xml", "fixed": "fixed.xml",
-         "bruneton": "bruneton.xml", "hillaire": "hillaire.xml"}
-# the LUT ports: the defines that leave single scattering only, and the constants the sample count sets
-LUT_PORTS = {"bruneton": ({"SCATTERING_ORDERS": 1}, ("SINGLE_STEPS",)),
-             "hillaire": ({"MS_FACTOR": 0.0}, ("SKYVIEW_SAMPLES", "SPACE_SAMPLES"))}
+SCENE, VIEW = "earth-from-space", "limb"  # the scene folder whose ports are swept, and the view moved
+# what a port declares (its constants; nauscat.studies.methods for the RENDERER attributes): O'Neil's
+# parametrisation, or the physical one (nauscat.physics.Atmosphere's names); the per-ray step counts the
+# sample axis sets; the defines that leave single scattering only (the first the port defines)
+ONEIL = ("INNER", "OUTER", "SCALE_DEPTH", "SAMPLES")
+PHYSICAL = ("BOTTOM_RADIUS", "TOP_RADIUS", "RAYLEIGH_SCALE_HEIGHT", "MIE_SCALE_HEIGHT", "MIE_SCATTERING",
+            "MIE_EXTINCTION", "RAYLEIGH_R", "RAYLEIGH_G", "RAYLEIGH_B")
+STEPS = ("SINGLE_STEPS", "SKYVIEW_SAMPLES", "SPACE_SAMPLES")
+SINGLE_ONLY = ({"MS_FACTOR": 0.0}, {"SCATTERING_ORDERS": 1.0})
 BOUNDARY_EPS = 1e-3  # thicknesses either side of the top boundary for the LUT ports' jump
 DEFAULT = {"thickness": 0.025, "scale_depth": 0.25, "altitude": 0.5, "sun": 60.0, "radius": 10.0, "samples": 5}
 ALTITUDES = {"below": -0.1, "ground": 0.0, "inside": 0.5, "outer": 1.0, "outside": 1.02, "far": 20.0}
@@ -48,6 +53,31 @@ MAPS_QUICK = {
     "planet radius x samples": ("radius", [1.0, 10.0, 1e4, 6.36e6], "samples", [2, 10]),
 }
 SIZE_FULL, SIZE_QUICK = (40, 40), (24, 24)
+
+
+def find_ports(projects: str | None = None) -> dict[str, str]:
+    """The ports the sweep measures: the methods of the scene folder (studies/methods.py) that declare
+    the RENDERER attribute bStabilityPort, by name, and their project files."""
+    from ..project.loader import load
+
+    found, _ = M.discover(projects_folder(projects, check=True) / SCENE, VIEW)
+    out = {}
+    for meth in found:
+        if load(meth.path).user_values.get("RENDERER", {}).get("bStabilityPort"):
+            out[meth.name] = meth.path
+    return out
+
+
+def kind_of(constants) -> str:
+    """'oneil' or 'physical': which constants a port's atmosphere is set by."""
+    if all(n in constants for n in ONEIL):
+        return "oneil"
+    if all(n in constants for n in PHYSICAL):
+        return "physical"
+    from ..errors import NauscatError
+
+    raise NauscatError(f"a stability port defines the constants {', '.join(ONEIL)} (O'Neil's) or "
+                       f"{', '.join(PHYSICAL)} (the physical ones)")
 
 
 @dataclass(frozen=True)
@@ -92,45 +122,99 @@ def atmosphere_of(p: Point):
                             esun=15.0)  # the earth-from-space ports' ESun
 
 
-def defines_for(p: Point, single: bool = False) -> dict:
-    if p.port not in LUT_PORTS:
+def port_path(p: Point) -> str:
+    return str(projects_folder(p.projects or None) / SCENE / f"{p.port}.xml")
+
+
+def constants_of(path: str) -> dict:
+    from ..project.loader import load
+
+    return dict(load(path).constants)
+
+
+def defines_for(p: Point, single: bool = False, constants: dict | None = None) -> dict:
+    """The constants that set a point's atmosphere and sample count in its port (the port's own
+    constants, `constants`, say which it has)."""
+    constants = constants_of(port_path(p)) if constants is None else constants
+    if kind_of(constants) == "oneil":
         return {"INNER": p.radius, "OUTER": p.outer, "SCALE_DEPTH": p.scale_depth, "SAMPLES": p.samples}
     atm = atmosphere_of(p)
     out = {"BOTTOM_RADIUS": atm.planet_radius, "TOP_RADIUS": atm.top_radius,
            "RAYLEIGH_SCALE_HEIGHT": atm.rayleigh_scale_height, "MIE_SCALE_HEIGHT": atm.mie_scale_height,
            "MIE_SCATTERING": float(atm.beta_mie_scattering[0]), "MIE_EXTINCTION": float(atm.beta_mie_extinction[0]),
            **{f"RAYLEIGH_{c}": float(b) for c, b in zip("RGB", atm.beta_rayleigh)}}
-    single_only, steps = LUT_PORTS[p.port]
-    out.update({name: p.samples for name in steps})
-    if p.port == "hillaire":
+    out.update({name: p.samples for name in STEPS if name in constants})
+    if "AP_RANGE" in constants:
         out["AP_RANGE"] = 0.05 * p.radius  # the volume's depth, in proportion to the planet (0.5 at radius 10)
     if single:
-        out.update(single_only)
+        out.update(next((d for d in SINGLE_ONLY if all(k in constants for k in d)), {}))
     return out
 
 
-def _render(p: Point, camera: dict, force: str | None = None, single: bool = False):
-    """Render a point; `force` = "inside" or "outside" picks that side's shaders whatever the camera
-    (O'Neil's ports); `single`: a LUT port with single scattering only."""
-    from ..project.loader import load
-    from ..render.execution.runtime import Runtime
+class Renderer:
+    """A worker's runtimes, one per port and defines, on the worker's GL context: the points of one
+    atmosphere share one runtime (its LUTs are computed once; they run again only when the sun moves,
+    which the precomputation may depend on), instead of a new context and runtime per point."""
 
-    project = load(str(projects_folder(p.projects or None) / "earth-from-space" / PORTS[p.port]),
-                   defines=defines_for(p, single))
-    if force:
-        for pass_ in project.get_pipeline("limb").passes:
-            pass_.material_maps = [type(mp)(mp.from_material, mp.to_material, mp.loc, None)
-                                   for mp in pass_.material_maps if mp.condition is None or mp.condition.side == force]
-    rt = Runtime(project, size=p.size, pipeline="limb")
-    try:
+    def __init__(self, options=None, keep: int = 4):
+        from ..project.options import LoadOptions
+
+        self.options = options or LoadOptions()
+        self.keep = keep
+        self.runtimes: dict = {}  # key -> [runtime, project, sun of its last precomputation]
+        self.constants: dict[str, dict] = {}
+
+    def kind(self, p: Point) -> str:
+        return kind_of(self._constants(p))
+
+    def _constants(self, p: Point) -> dict:
+        path = port_path(p)
+        if path not in self.constants:
+            self.constants[path] = dict(self.options.load(path, only_defined=True).constants)
+        return self.constants[path]
+
+    def _runtime(self, p: Point, single: bool, force: str | None):
+        from ..render.execution.runtime import Runtime
+        from .bench import rerun_once
+
+        defines = defines_for(p, single, self._constants(p))
+        key = (p.port, p.projects, tuple(sorted(defines.items())), force, p.size)
+        entry = self.runtimes.pop(key, None)
+        if entry is None:
+            project = self.options.load(port_path(p), defines, only_defined=True)
+            if force:
+                for pass_ in project.get_pipeline(VIEW).passes:
+                    pass_.material_maps = [type(mp)(mp.from_material, mp.to_material, mp.loc, None)
+                                           for mp in pass_.material_maps
+                                           if mp.condition is None or mp.condition.side == force]
+            rt = Runtime(project, size=p.size, pipeline=VIEW, ctx=worker_context(),
+                         allow_scripts=self.options.allow_scripts)
+            lit = any(q.camera or q.lights for q in project.get_pipeline(VIEW).passes if q.mode == "RUN_ONCE")
+            entry = [rt, project, sun_for(p) if lit else None]
+        elif entry[2] is not None and entry[2] != sun_for(p):
+            rerun_once(entry[0])
+            entry[2] = sun_for(p)
+        self.runtimes[key] = entry  # the most recent last
+        while len(self.runtimes) > self.keep:
+            old = next(iter(self.runtimes))
+            self.runtimes.pop(old)[0].release()
+        return entry
+
+    def render(self, p: Point, camera: dict, force: str | None = None, single: bool = False):
+        """Render a point; `force` = "inside" or "outside" picks that side's shaders whatever the camera
+        (O'Neil's ports); `single`: a LUT port with single scattering only."""
+        rt, project, _ = self._runtime(p, single, force)
         rt.cameras["Limb"].values.update(camera)
         rt.lights["Sun"].values.update(DIRECTION=sun_for(p), NORMALIZED_DIRECTION=sun_for(p))
         rt.render()
         out = {"sky": rt.read("sky"), "ground": rt.read("ground"), "output": rt.read()}
         exposure = float(project.user_values["RENDERER"]["fExposure"])
-    finally:
-        rt.release()
-    return out, exposure, sky_tone_mapped(project)
+        return out, exposure, sky_tone_mapped(project)
+
+    def release(self) -> None:
+        for entry in self.runtimes.values():
+            entry[0].release()
+        self.runtimes.clear()
 
 
 def reference_and_mask(p: Point, camera: dict):
@@ -160,15 +244,27 @@ def away_from_edges(p: Point, camera: dict) -> np.ndarray:
     return erode(sky, 1) | erode(planet, 1) | erode(space, 1)
 
 
-def run_point(p: Point) -> dict:
+def run_point(p: Point, renderer: Renderer | None = None) -> dict:
     """Render one point; count non-finite values; error of the sky against the reference; for a
     camera on the outer radius, the jump between just inside and just outside."""
+    own = renderer is None
+    renderer = renderer or Renderer()
+    try:
+        return _run_point(p, renderer)
+    finally:
+        if own:
+            renderer.release()
+
+
+def _run_point(p: Point, renderer: Renderer) -> dict:
+    _render = renderer.render
+    lut = renderer.kind(p) == "physical"
     camera = camera_for(p)
     out, exposure, tone_mapped = _render(p, camera)
     nonfinite = {k: int((~np.isfinite(v)).sum()) for k, v in out.items() if v.dtype.kind == "f"}
     result = {**asdict(p), "nan_inf": sum(nonfinite.values()), "nan_inf_by_target": nonfinite}
     ref, mask = reference_and_mask(p, camera)
-    if p.port in LUT_PORTS:  # its parametrisation's error: single scattering against single scattering
+    if lut:  # its parametrisation's error: single scattering against single scattering
         single = _render(p, camera, single=True)[0]
         result["nan_inf"] += sum(int((~np.isfinite(v)).sum()) for v in single.values() if v.dtype.kind == "f")
         sky = single["sky"]
@@ -185,7 +281,7 @@ def run_point(p: Point) -> dict:
         result["unmeasured"] = ("no sky pixels in view" if mask.sum() < 4 else
                                 "non-finite pixels" if not np.isfinite(sky[mask]).all() else
                                 "the reference is dark (the sun below the horizon: no single scattering)")
-    if p.altitude == 1.0 and p.port in LUT_PORTS:
+    if p.altitude == 1.0 and lut:
         # the LUT ports have one shader for both sides: just inside the top boundary against just
         # outside, away from the planet's horizon and the atmosphere's edge (a ray that grazes
         # either changes sides with the camera: that is the horizon, not a jump at the boundary)
@@ -206,8 +302,10 @@ def run_point(p: Point) -> dict:
     return result
 
 
-def points(quick: bool = False, ports=tuple(PORTS), projects: str | None = None) -> list[tuple[str, Point]]:
+def points(quick: bool = False, ports=None, projects: str | None = None) -> list[tuple[str, Point]]:
+    """The sweep's points (map name, point) of `ports` (default: every port found, see find_ports())."""
     folder = str(projects_folder(projects, check=True))
+    ports = tuple(ports) if ports else tuple(find_ports(projects))
     maps = MAPS_QUICK if quick else MAPS_FULL
     size = SIZE_QUICK if quick else SIZE_FULL
     out = []
@@ -222,26 +320,60 @@ def points(quick: bool = False, ports=tuple(PORTS), projects: str | None = None)
     return out
 
 
-def run(quick: bool = False, workers: int | None = None, progress: bool = True, ports=tuple(PORTS),
-        projects: str | None = None) -> list[dict]:
+def run_batch(batch: list[Point], options=None) -> list[dict]:
+    """Points in this process, on one GL context and runtimes shared where the defines agree."""
+    renderer = Renderer(options)
+    try:
+        return [run_point(p, renderer) for p in batch]
+    finally:
+        renderer.release()
+
+
+def batches(todo: list[tuple[str, Point]], workers: int) -> list[list[int]]:
+    """The points' indices in batches: those of one port and map together (they share runtimes),
+    ordered by atmosphere, split so that every worker has work."""
+    groups: dict = {}
+    for i, (name, p) in enumerate(todo):
+        groups.setdefault((p.port, name), []).append(i)
+    out = []
+    for idx in groups.values():
+        idx.sort(key=lambda i: (todo[i][1].thickness, todo[i][1].scale_depth, todo[i][1].radius,
+                                todo[i][1].samples, todo[i][1].sun))
+        out.append(idx)
+    while len(out) < 2 * workers and max(map(len, out), default=0) > 1:  # split the largest in halves
+        big = max(out, key=len)
+        out.remove(big)
+        out += [big[:len(big) // 2], big[len(big) // 2:]]
+    return sorted(out, key=len, reverse=True)
+
+
+def run(quick: bool = False, workers: int | None = None, progress=True, ports=None,
+        projects: str | None = None, options=None) -> list[dict]:
     import concurrent.futures as cf
     import multiprocessing as mp
 
-    from ..progress import Progress
+    from ..progress import bar_of
 
-    todo = points(quick, ports, projects)
-    workers = workers or max(1, min(len(todo), os.cpu_count() or 1))
-    threads = max(1, (os.cpu_count() or 1) // workers)
-    bar = Progress(len(todo), "stability") if progress else None
-    results: list[dict | None] = [None] * len(todo)
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
-                                initializer=worker_init, initargs=(threads, os.getpid())) as pool:
-        futures = {pool.submit(run_point, p): i for i, (_, p) in enumerate(todo)}
-        for fut in cf.as_completed(futures):
-            i = futures[fut]
-            results[i] = {**fut.result(), "map": todo[i][0]}
-            if bar:
-                bar.step(f"{todo[i][1].port} {todo[i][0]}")
+    bar = bar_of(progress, 0, "stability")
+    try:
+        bar.stage("planning")
+        todo = points(quick, ports, projects)
+        bar.add(len(todo))
+        bar.stage("points")
+        workers = workers or max(1, min(len(todo), os.cpu_count() or 1))
+        threads = max(1, (os.cpu_count() or 1) // workers)
+        results: list[dict | None] = [None] * len(todo)
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                    initializer=worker_init, initargs=(threads, os.getpid())) as pool:
+            futures = {pool.submit(run_batch, [todo[i][1] for i in idx], options): idx
+                       for idx in batches(todo, workers)}
+            for fut in cf.as_completed(futures):
+                idx = futures[fut]
+                for i, r in zip(idx, fut.result()):
+                    results[i] = {**r, "map": todo[i][0]}
+                bar.step(f"{todo[idx[0]][1].port} {todo[idx[0]][0]}", n=len(idx))
+    finally:
+        bar.close()
     return results
 
 

@@ -93,6 +93,7 @@
 			<!-- which scattering order a pass works on -->
 			<attribute type="PASS" name="scatteringOrder" data="INT" value="0" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="false" />  <!-- for the studies: the sky pass holds linear radiance -->
+			<attribute type="RENDERER" name="bStabilityPort" data="BOOL" value="true" />  <!-- for nauscat stability: a port its sweep measures -->
 			<attribute type="RENDERER" name="bGroundToneMapped" data="BOOL" value="false" />  <!-- for the studies: so does the ground pass -->
 			<attribute type="RENDERER" name="fGroundTexture" data="FLOAT" value="GROUND_TEXTURE" />  <!-- 1: the Earth texture times groundAlbedo; 0: groundAlbedo alone (the uniform albedo the reference computes; the studies set it) -->
 		</attributes>

@@ -26,6 +26,7 @@
 			<attribute type="RENDERER" name="nSamples" data="INT" value="SAMPLES" />
 			<attribute type="RENDERER" name="fExposure" data="FLOAT" value="0.8" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="true" />  <!-- for the studies: the sky pass holds 1 - exp(-fExposure L), not L -->
+			<attribute type="RENDERER" name="bStabilityPort" data="BOOL" value="true" />  <!-- for nauscat stability: a port its sweep measures -->
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="1" />  <!-- for the studies: O'Neil's model is single scattering; no bGroundToneMapped: the ground is a texture coloured by the atmosphere, not a radiance the reference computes -->
 		</attributes>
 		<scenes>

@@ -74,6 +74,7 @@
 			<attribute type="RENDERER" name="spaceSamples" data="INT" value="SPACE_SAMPLES" />
 			<attribute type="RENDERER" name="skyViewMaxAltitude" data="FLOAT" value="SKYVIEW_MAX_ALTITUDE" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="false" />  <!-- for the studies: the sky pass holds linear radiance -->
+			<attribute type="RENDERER" name="bStabilityPort" data="BOOL" value="true" />  <!-- for nauscat stability: a port its sweep measures -->
 			<attribute type="RENDERER" name="bGroundToneMapped" data="BOOL" value="false" />  <!-- for the studies: so does the ground pass -->
 			<attribute type="RENDERER" name="fGroundTexture" data="FLOAT" value="GROUND_TEXTURE" />  <!-- 1: the Earth texture times groundAlbedo; 0: groundAlbedo alone (the uniform albedo the reference computes; the studies set it) -->
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="SCATTERING_ORDERS" />
