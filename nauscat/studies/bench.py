@@ -85,7 +85,7 @@ def plan(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | 
     for scene in scenes:
         if scene not in SCENES:
             raise NauscatError(f"--scene {scene}: not a scene of {folder}; scenes: {', '.join(SCENES)}")
-        found, left = M.discover(folder / scene, SCENES[scene])
+        found, left = M.discover(folder / scene, SCENES[scene], options)
         skipped += left
         for method in found:
             if only and method.name not in only:

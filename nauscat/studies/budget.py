@@ -36,7 +36,7 @@ def candidates(project: m.Project, pipeline: str, options: LoadOptions = LoadOpt
                ) -> tuple[list, list[M.Skipped]]:
     """The methods of the project's folder that see the same view, loaded with the user's options
     (the project first)."""
-    found, skipped = M.discover(Path(project.path).parent, pipeline)
+    found, skipped = M.discover(Path(project.path).parent, pipeline, options)
     own = str(Path(project.path).resolve())
     if not any(meth.path == own for meth in found):
         why = next((s.reason for s in skipped if str(Path(s.path).resolve()) == own), "is not a method")

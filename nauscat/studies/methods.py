@@ -80,10 +80,13 @@ def method_of(project: m.Project) -> Method:
                   "fGroundTexture" in values, int(values["scatteringOrders"]))
 
 
-def discover(folder, pipeline: str | None = None) -> tuple[list[Method], list[Skipped]]:
-    """The methods of a scene folder (sorted by name) and the project files that are not, with why."""
+def discover(folder, pipeline: str | None = None, options=None) -> tuple[list[Method], list[Skipped]]:
+    """The methods of a scene folder (sorted by name) and the project files that are not, with why;
+    each loaded with the user's `options` (a LoadOptions; a define where the project has the constant)."""
     from ..errors import LoadError
-    from ..project.loader import load
+    from ..project.options import LoadOptions
+
+    options = options or LoadOptions()
 
     folder = Path(folder)
     if not folder.is_dir():
@@ -91,7 +94,7 @@ def discover(folder, pipeline: str | None = None) -> tuple[list[Method], list[Sk
     loaded, skipped = [], []
     for path in sorted(folder.glob("*.xml")):
         try:
-            project = load(str(path))
+            project = options.load(str(path), only_defined=True)
         except LoadError as exc:
             first = exc.diagnostics[0].message if getattr(exc, "diagnostics", None) else str(exc)
             skipped.append(Skipped(str(path), f"does not load: {first}"))

@@ -55,15 +55,16 @@ MAPS_QUICK = {
 SIZE_FULL, SIZE_QUICK = (40, 40), (24, 24)
 
 
-def find_ports(projects: str | None = None) -> dict[str, str]:
+def find_ports(projects: str | None = None, options=None) -> dict[str, str]:
     """The ports the sweep measures: the methods of the scene folder (studies/methods.py) that declare
     the RENDERER attribute bStabilityPort, by name, and their project files."""
-    from ..project.loader import load
+    from ..project.options import LoadOptions
 
-    found, _ = M.discover(projects_folder(projects, check=True) / SCENE, VIEW)
+    options = options or LoadOptions()
+    found, _ = M.discover(projects_folder(projects, check=True) / SCENE, VIEW, options)
     out = {}
     for meth in found:
-        if load(meth.path).user_values.get("RENDERER", {}).get("bStabilityPort"):
+        if options.load(meth.path, only_defined=True).user_values.get("RENDERER", {}).get("bStabilityPort"):
             out[meth.name] = meth.path
     return out
 
@@ -302,10 +303,10 @@ def _run_point(p: Point, renderer: Renderer) -> dict:
     return result
 
 
-def points(quick: bool = False, ports=None, projects: str | None = None) -> list[tuple[str, Point]]:
+def points(quick: bool = False, ports=None, projects: str | None = None, options=None) -> list[tuple[str, Point]]:
     """The sweep's points (map name, point) of `ports` (default: every port found, see find_ports())."""
     folder = str(projects_folder(projects, check=True))
-    ports = tuple(ports) if ports else tuple(find_ports(projects))
+    ports = tuple(ports) if ports else tuple(find_ports(projects, options))
     maps = MAPS_QUICK if quick else MAPS_FULL
     size = SIZE_QUICK if quick else SIZE_FULL
     out = []
@@ -357,7 +358,7 @@ def run(quick: bool = False, workers: int | None = None, progress=True, ports=No
     bar = bar_of(progress, 0, "stability")
     try:
         bar.stage("planning")
-        todo = points(quick, ports, projects)
+        todo = points(quick, ports, projects, options)
         bar.add(len(todo))
         bar.stage("points")
         workers = workers or max(1, min(len(todo), os.cpu_count() or 1))
@@ -420,69 +421,6 @@ def ground_failures() -> list[dict]:
     return rows
 
 
-# ------------------------------------------------------------------------------------ the maps
-
-NONFINITE_COLOUR = "#ff00ff"
-
-
-def draw_maps(results: list[dict], folder: str) -> list[str]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import LogNorm
-
-    maps = {}
-    for r in results:
-        maps.setdefault(r["map"], []).append(r)
-    paths = []
-    spec = {**MAPS_FULL, **{k: v for k, v in MAPS_QUICK.items() if k not in MAPS_FULL}}
-    for name, rows in maps.items():
-        kx, _, ky, _ = spec[name]
-        ports = list(dict.fromkeys(r["port"] for r in rows))
-        xs = sorted({r[kx] for r in rows})
-        ys = sorted({r[ky] for r in rows})
-        fig, axes = plt.subplots(1, len(ports), figsize=(4.6 * len(ports), 4.4), squeeze=False)
-        fig.subplots_adjust(top=0.80, bottom=0.16, left=0.05, right=0.88, wspace=0.3)
-        norm = LogNorm(vmin=1e-3, vmax=10.0)
-        for ax, port in zip(axes[0], ports):
-            grid = np.full((len(ys), len(xs)), np.nan)
-            bad = np.zeros((len(ys), len(xs)), bool)
-            for r in rows:
-                if r["port"] != port:
-                    continue
-                i, j = ys.index(r[ky]), xs.index(r[kx])
-                if r["nan_inf"]:
-                    bad[i, j] = True
-                elif r["rel_rmse"] is not None:
-                    grid[i, j] = max(r["rel_rmse"], 1e-3)
-            im = ax.imshow(grid, origin="lower", cmap="viridis", norm=norm, aspect="auto")
-            for i in range(len(ys)):
-                for j in range(len(xs)):
-                    if bad[i, j]:
-                        ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, color=NONFINITE_COLOUR))
-                        ax.text(j, i, "NaN/Inf", ha="center", va="center", fontsize=7, color="white")
-                    elif not math.isnan(grid[i, j]):
-                        ax.text(j, i, f"{grid[i, j]:.2g}", ha="center", va="center", fontsize=7,
-                                color="white" if grid[i, j] < 0.3 else "black")
-                    else:
-                        ax.text(j, i, "–", ha="center", va="center", fontsize=8, color="#999")
-            ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], fontsize=7, rotation=30)
-            ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys], fontsize=7)
-            ax.set_xlabel(kx.replace("_", " "))
-            ax.set_ylabel(ky.replace("_", " "))
-            ax.set_title(port, fontsize=10)
-        fig.colorbar(im, ax=axes[0].tolist(), label="relative RMSE of the sky (magenta: NaN/Inf)", shrink=0.85)
-        fig.suptitle(f"stability: {name}\n–: not measured (no sky in view, e.g. the camera below the ground or far "
-                     "away; or the sun below the horizon, where single scattering is dark); NaN/Inf counted everywhere",
-                     fontsize=9)
-        path = os.path.join(folder, "map-" + name.replace(" ", "-") + ".png")
-        fig.savefig(path, dpi=85)
-        plt.close(fig)
-        paths.append(path)
-    return paths
-
-
 def summary(results: list[dict]) -> dict:
     by_port: dict[str, dict] = {}
     for r in results:
@@ -508,7 +446,9 @@ def write(results: list[dict], folder: str) -> dict:
     from ..files import atomic_folder, write_text
 
     with atomic_folder(folder) as tmp:
-        maps = draw_maps(results, tmp)
+        from .stability_maps import draw_maps
+
+        maps = draw_maps(results, tmp, {**MAPS_FULL, **{k: v for k, v in MAPS_QUICK.items() if k not in MAPS_FULL}})
         data = {"summary": summary(results), "ground_shaders": ground_failures(), "results": results}
         write_text(os.path.join(tmp, "stability.json"), json.dumps(data, indent=2))
     return {"json": os.path.join(folder, "stability.json"),
