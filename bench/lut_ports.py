@@ -255,11 +255,13 @@ def timed_frames(ctx, runtimes, frames, warmup, repeats):
 def warm_precompute(rt, steady_cpu, repeats=3):
     """The RUN_ONCE passes run again on a runtime whose shaders are compiled, each timed alone (wall
     clock); also the process CPU time of that frame minus a steady frame's."""
+    from nauscat.studies.bench import rerun_once
+
     once = {p.name for p in rt.plan.pipeline.passes if p.mode == "RUN_ONCE"}
     totals, cpu, per_pass = [], [], {}
     for _ in range(repeats):
         seconds = {}
-        rt.frame = 0  # the runtime's frame counter: RUN_ONCE passes run on frame 0
+        rerun_once(rt)  # RUN_ONCE passes follow their pipeline's own frame counter, not rt.frame
         c0 = time.process_time()
         rt.render(1, observer=lambda p, s: seconds.__setitem__(p.name, s))
         cpu.append(time.process_time() - c0 - steady_cpu)

@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
-# Re-renders every scene picture in the README, headless (the commands are the documentation).
+# Re-renders every scene picture of the docs, headless (the commands are the documentation). The ports
+# and views are found, not listed: every project file of each scene folder under projects/, every
+# pipeline it has (images/SCENE-PORT-VIEW.png; the demo: images/earth-demo.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=docs/images
 nauscat render projects/demo/earth.xml -o $out/earth-demo.png --size 320x320
-# gpugems is O'Neil's demo as it draws (no stars: the moon-glow quad is behind the planet);
-# gpugems-stars is nauscat's extension with a star field under an added sky
-for port in unity nau gpugems gpugems-stars unity-perpixel fixed bruneton hillaire; do
-    for view in globe close; do
-        nauscat render projects/earth-from-space/$port.xml --pipeline $view --size 200x200 \
-            -o $out/earth-from-space-$port-$view.png
-    done
-done
-# unity is Scrawk's scale (radius 10000, camera 1 up); unity-r10 the same port at radius 10
-for port in unity unity-r10 gpugems gpugems-stars unity-perpixel fixed bruneton hillaire; do
-    for stage in below rising high; do
-        nauscat render projects/sunrise/$port.xml --pipeline $stage --size 240x180 \
-            -o $out/sunrise-$port-$stage.png
+pipelines() {  # the pipelines of a project, by name
+    "$(dirname "$(command -v nauscat)")/python" -c 'import sys, nauscat; print(*[p.name for p in nauscat.load(sys.argv[1]).pipelines])' "$1"
+}
+for folder in projects/*/; do
+    scene=$(basename "$folder")
+    [ "$scene" = demo ] && continue
+    size=240x180  # the scenes' pictures: 200x200 from space (a globe), 240x180 otherwise
+    [ "$scene" = earth-from-space ] && size=200x200
+    for project in "$folder"*.xml; do
+        port=$(basename "$project" .xml)
+        for view in $(pipelines "$project"); do
+            nauscat render "$project" --pipeline "$view" --size "$size" -o "$out/$scene-$port-$view.png"
+        done
     done
 done

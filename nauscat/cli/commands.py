@@ -155,7 +155,7 @@ def cmd_bench(args, options) -> int:
     from ..studies import bench
 
     plan = bench.QUICK if args.quick else bench.FULL
-    scenes = bench.scenes(args.projects) if args.scene == "all" else (args.scene,)
+    scenes = None if args.scene == "all" else (args.scene,)
     configs, skipped = bench.plan(scenes, quick=args.quick, sizes=args.sizes, projects=args.projects,
                                   options=options)
     meta = bench.machine()

@@ -26,7 +26,6 @@ from .common import projects_folder, worker_init
 from .rows import AMORTISE_FRAMES, BASELINE, REGIONS, groups, is_baseline, pareto_front
 
 REPO_PROJECTS = projects_folder()
-SCENES = {"earth-from-space": "limb", "sunrise": "rising"}  # views where the sky fills much of the frame
 FULL = {"sizes": ((128, 128),), "frames": 20, "warmup": 3, "quick": False}
 QUICK = {"sizes": ((64, 64),), "frames": 5, "warmup": 2, "quick": True}
 PRECOMPUTE_REPEATS = 1  # the RUN_ONCE passes are timed once per distinct precomputation (precompute_key)
@@ -67,13 +66,13 @@ def configurations(project, pipeline: str, size, quick: bool = False) -> list[Co
             for axis, defines in M.settings(project, quick, limit=8 if quick else M.PRODUCT_LIMIT)]
 
 
-def scenes(projects: str | None = None) -> tuple[str, ...]:
-    """The scene folders the bench measures."""
-    projects_folder(projects, check=True)
-    return tuple(SCENES)
+def scenes(projects: str | None = None) -> dict[str, str]:
+    """The scene folders the bench measures and the view of each (methods.scene_views: declared by
+    the methods, bBenchView)."""
+    return M.scene_views(projects_folder(projects, check=True))
 
 
-def plan(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | None = None,
+def plan(scenes=None, quick: bool = False, sizes=None, projects: str | None = None,
          only: tuple[str, ...] | None = None, options: LoadOptions = LoadOptions()
          ) -> tuple[list[Config], list[M.Skipped]]:
     """Every configuration of every method of the scenes, and the project files that are not methods.
@@ -82,21 +81,23 @@ def plan(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | 
     settings = QUICK if quick else FULL
     folder = projects_folder(projects, check=True)
     configs, skipped = [], []
-    for scene in scenes:
-        if scene not in SCENES:
-            raise NauscatError(f"--scene {scene}: not a scene of {folder}; scenes: {', '.join(SCENES)}")
-        found, left = M.discover(folder / scene, SCENES[scene], options)
+    views = M.scene_views(folder)
+    for scene in (views if scenes is None else scenes):
+        if scene not in views:
+            raise NauscatError(f"--scene {scene}: not a scene of {folder} (a folder whose methods declare a bench "
+                               f"view, bBenchView); scenes: {', '.join(views) or 'none'}")
+        found, left = M.discover(folder / scene, views[scene], options)
         skipped += left
         for method in found:
             if only and method.name not in only:
                 continue
             project = options.load(method.path, only_defined=True)
             for size in sizes or settings["sizes"]:
-                configs += configurations(project, SCENES[scene], size, quick)
+                configs += configurations(project, views[scene], size, quick)
     return configs, skipped
 
 
-def sweep(scenes=tuple(SCENES), quick: bool = False, sizes=None, projects: str | None = None,
+def sweep(scenes=None, quick: bool = False, sizes=None, projects: str | None = None,
           only: tuple[str, ...] | None = None, options: LoadOptions = LoadOptions()) -> list[Config]:
     return plan(scenes, quick, sizes, projects, only, options)[0]
 

@@ -13,6 +13,8 @@ studies read; the generic loader knows none of their meanings):
   method computes);
 - its tunables: constants with `sweep="v1 v2 ..."`, those of one `sweepGroup` varying together (an
   atlas size follows its logical sizes).
+- `bBenchView` (a PASS attribute, BOOL): true in a pass of the view the bench measures in its scene
+  (the pipeline where the sky fills much of the frame); the folder's methods agree on it.
 
 A method must also draw the scene the folder's other methods draw (the same planet and atmosphere
 radii; the majority decides), and have the view's pipeline. Files that do not qualify are listed
@@ -116,6 +118,35 @@ def discover(folder, pipeline: str | None = None, options=None) -> tuple[list[Me
         else:
             methods.append(method_of(project))
     return methods, skipped
+
+
+def bench_view(project: m.Project) -> str | None:
+    """The pipeline a method declares as its scene's bench view (a pass with bBenchView true)."""
+    for pipeline in project.pipelines:
+        if any(p.values.get("bBenchView") for p in pipeline.passes):
+            return pipeline.name
+    return None
+
+
+def scene_views(projects) -> dict[str, str]:
+    """The scene folders under `projects` whose methods declare a bench view, and that view (the one
+    most of the folder's project files declare)."""
+    from ..errors import LoadError
+    from ..project.loader import load
+
+    out = {}
+    for folder in sorted(p for p in Path(projects).iterdir() if p.is_dir()):
+        views = []
+        for path in sorted(folder.glob("*.xml")):
+            try:
+                view = bench_view(load(str(path)))
+            except LoadError:
+                continue
+            if view:
+                views.append(view)
+        if views:
+            out[folder.name] = Counter(views).most_common(1)[0][0]
+    return out
 
 
 # ------------------------------------------------------------------------------------- the axes

@@ -93,6 +93,7 @@
 			<!-- which scattering order a pass works on -->
 			<attribute type="PASS" name="scatteringOrder" data="INT" value="0" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="false" />  <!-- for the studies: the sky pass holds linear radiance -->
+			<attribute type="PASS" name="bBenchView" data="BOOL" value="false" />  <!-- for nauscat bench: true in a pass of the view it measures -->
 			<attribute type="RENDERER" name="bGroundToneMapped" data="BOOL" value="false" />  <!-- for the studies: so does the ground pass -->
 			<attribute type="RENDERER" name="fGroundTexture" data="FLOAT" value="GROUND_TEXTURE" />  <!-- 1: the Earth texture times groundAlbedo; 0: groundAlbedo alone (the uniform albedo the reference computes; the studies set it) -->
 		</attributes>
@@ -342,6 +343,7 @@
 			<!-- the tables' atlas sizes against their logical sizes, before anything runs -->
 			<!-- the precomputation, once (RUN_ONCE): transmittance, direct irradiance, single scattering, then orders 2..8 (density, the irradiance of the order before, scattering); orders beyond SCATTERING_ORDERS pass the sums on -->
 			<pass class="quad" name="transmittance">
+				<bBenchView value="true" />  <!-- the bench's view: the sky fills much of the frame -->
 				<mode value="RUN_ONCE" />
 				<renderTarget name="transmittanceRT" fromLibrary="Bruneton" />
 				<material name="transmittance" fromLibrary="Bruneton" />

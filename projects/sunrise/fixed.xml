@@ -26,6 +26,7 @@
 			<attribute type="RENDERER" name="nSamples" data="INT" value="SAMPLES" />
 			<attribute type="RENDERER" name="fExposure" data="FLOAT" value="0.8" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="true" />  <!-- for the studies: the sky pass holds 1 - exp(-fExposure L), not L -->
+			<attribute type="PASS" name="bBenchView" data="BOOL" value="false" />  <!-- for nauscat bench: true in a pass of the view it measures -->
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="1" />  <!-- for the studies: O'Neil's model is single scattering; no bGroundToneMapped: the ground is a texture coloured by the atmosphere, not a radiance the reference computes -->
 		</attributes>
 		<scenes>
@@ -106,6 +107,7 @@
 		</pipeline>
 		<pipeline name="rising">
 			<pass class="default" name="ground">
+				<bBenchView value="true" />  <!-- the bench's view: the sky fills much of the frame -->
 				<scenes><scene name="Earth" /></scenes>
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>

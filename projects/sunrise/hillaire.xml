@@ -74,6 +74,7 @@
 			<attribute type="RENDERER" name="spaceSamples" data="INT" value="SPACE_SAMPLES" />
 			<attribute type="RENDERER" name="skyViewMaxAltitude" data="FLOAT" value="SKYVIEW_MAX_ALTITUDE" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="false" />  <!-- for the studies: the sky pass holds linear radiance -->
+			<attribute type="PASS" name="bBenchView" data="BOOL" value="false" />  <!-- for nauscat bench: true in a pass of the view it measures -->
 			<attribute type="RENDERER" name="bGroundToneMapped" data="BOOL" value="false" />  <!-- for the studies: so does the ground pass -->
 			<attribute type="RENDERER" name="fGroundTexture" data="FLOAT" value="GROUND_TEXTURE" />  <!-- 1: the Earth texture times groundAlbedo; 0: groundAlbedo alone (the uniform albedo the reference computes; the studies set it) -->
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="SCATTERING_ORDERS" />
@@ -195,6 +196,7 @@
 			<!-- the volume's atlas size against its logical size, before anything runs -->
 			<!-- once (RUN_ONCE): the transmittance and multiple-scattering LUTs -->
 			<pass class="quad" name="transmittance">
+				<bBenchView value="true" />  <!-- the bench's view: the sky fills much of the frame -->
 				<mode value="RUN_ONCE" />
 				<renderTarget name="transmittanceRT" fromLibrary="Hillaire" />
 				<material name="transmittance" fromLibrary="Hillaire" />

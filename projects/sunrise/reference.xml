@@ -24,6 +24,7 @@
 			<attribute type="RENDERER" name="fExposure" data="FLOAT" value="2.0" />
 			<attribute type="RENDERER" name="nSunSamples" data="INT" value="SUN_SAMPLES" />
 			<attribute type="RENDERER" name="bSkyToneMapped" data="BOOL" value="false" />  <!-- for the studies: the sky pass holds linear radiance -->
+			<attribute type="PASS" name="bBenchView" data="BOOL" value="false" />  <!-- for nauscat bench: true in a pass of the view it measures -->
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="1" />  <!-- for the studies: single scattering; no ground pass (the sky pass's ground pixels hold the air in front of a black ground) -->
 		</attributes>
 		<scenes>
@@ -79,6 +80,7 @@
 		</pipeline>
 		<pipeline name="rising">
 			<pass class="quad" name="sky">
+				<bBenchView value="true" />  <!-- the bench's view: the sky fills much of the frame -->
 				<camera name="Ground" />
 				<lights><light name="SunRising" /></lights>
 				<renderTarget name="skyRT" fromLibrary="Reference" />
