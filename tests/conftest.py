@@ -84,6 +84,20 @@ NO_SHARED = f"needs ../shared (Nau3D's example projects and models, beside the c
 
 # node ids (or their prefixes) of the slowest tests, from `pytest --durations=60` on two cores
 SLOW = (
+    "tests/test_bench.py", "tests/test_stability.py", "tests/test_fuzz.py", "tests/test_longrun.py",
+    "tests/test_readme.py::test_shell_command_runs_as_typed", "tests/test_readme.py::test_python_block_runs_as_typed",
+    "tests/test_reference_gpu.py::test_reference_layout_scores_a_ports_sky_ground_and_output",
+    "tests/test_reference_gpu.py::test_reference_command_writes_an_npy_that_diff_reads",
+    "tests/test_physics_truth.py::test_full_reference_image_tiles_pool_dask_and_cache",
+    "tests/test_physics_truth.py::test_a_huge_planet_is_a_flat_atmosphere",
+    "tests/test_physics_truth.py::test_orders_fall_geometrically_and_the_converged_result_is_stable",
+    "tests/test_physics_truth.py::test_monte_carlo_agrees_within_three_sigma_and_one_percent",
+    "tests/test_physics_truth.py::test_energy_is_conserved_with_a_white_ground_and_no_absorption",
+    "tests/test_compare.py::test_report_opens_in_headless_chromium_with_every_image",
+    "tests/test_corpus_gaps.py::test_corpus_pipeline_mode_logs_its_timer_in_place",
+    "tests/test_untrusted.py::test_fifos_and_devices_never_hang",
+    "tests/test_lut_ports.py::test_the_output_is_the_tone_mapped_composite",
+    "tests/test_confine.py::test_a_studys_pool_workers_end_with_their_parent",
 )
 
 
