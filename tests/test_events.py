@@ -105,17 +105,54 @@ def test_a_route_with_its_events_swapped_never_fires_and_says_so(write_files, ru
     np.testing.assert_allclose(centre(rt), (0, 0), atol=1 / 16)
 
 
-def test_a_fraction_routed_to_a_scene_as_animate_is_reported_once(write_files, runtime_factory):
-    animate = 'eventOut="TIMESENSOR_FRACTION_CHANGED" eventIn="ANIMATE"'
+ANIMATE = 'eventOut="TIMESENSOR_FRACTION_CHANGED" eventIn="ANIMATE"'
+FACE = """<mesh><submeshes>
+  <submesh material="__Emission White" usesharedvertices="false">
+    <faces count="2"><face v1="0" v2="1" v3="2"/><face v1="0" v2="2" v3="3"/></faces>
+    <geometry vertexcount="4"><vertexbuffer positions="true">
+      <vertex><position x="0" y="0" z="0"/></vertex><vertex><position x="1" y="0" z="0"/></vertex>
+      <vertex><position x="1" y="1" z="0"/></vertex><vertex><position x="0" y="1" z="0"/></vertex>
+    </vertexbuffer></geometry>
+  </submesh></submeshes>
+  <poses><pose target="submesh" index="0" name="wide">
+    <poseoffset index="1" x="1" y="0" z="0"/><poseoffset index="2" x="1" y="0" z="0"/></pose></poses>
+  <animations><animation name="grow" length="8"><tracks><track target="submesh" index="0" type="pose">
+    <keyframes><keyframe time="0"><poseref poseindex="0" influence="0"/></keyframe>
+      <keyframe time="8"><poseref poseindex="0" influence="1"/></keyframe></keyframes>
+  </track></tracks></animation></animations>
+</mesh>"""
+
+
+def test_animate_plays_an_ogre_pose_animation(write_files, runtime_factory):
+    """A unit square whose pose 'wide' moves its right edge by +1; the animation (length 8) takes the
+    pose's influence from 0 at time 0 to 1 at time 8. The clock (cycle 4, from t = 0) sends t / 4, which
+    ANIMATE plays at (t / 4) x 8: at t = 1, 2, 3 the influence is 0.25, 0.5, 0.75, so the square's right
+    edge is at x = 1.25, 1.5, 1.75: columns (x + 2) x 8 of the 32-pixel ortho view, 26, 28, 30."""
     text = XML.replace("ENABLED", "1").replace("CYCLE", "cycleInterval").replace(
-        'receiver="path" FRACTION', f'receiver="Mover" {animate}')
+        'receiver="path" FRACTION', f'receiver="Mover" {ANIMATE}').replace(
+        '<geometry name="b" type="BOX" material="__Emission White"><SCALE x=0.25 y=0.25 z=0.25 /></geometry>',
+        '<file name="face.mesh.xml"/>')
+    root = write_files({"p.xml": text, "face.mesh.xml": FACE})
+    rt = runtime_factory(nauscat.load(str(root / "p.xml")))
+    rt.frame_time = 1.0
+    edges = []
+    for _ in range(4):
+        rt.render(1)
+        lit = np.nonzero((rt.read()[..., 0] > 128).any(axis=0))[0]
+        edges.append((int(lit.min()), int(lit.max()) + 1))
+    assert edges == [(16, 24), (16, 26), (16, 28), (16, 30)]  # t = 0 sends nothing: the bind pose
+    assert not [d for d in rt.diagnostics if "ANIMATE" in d.message or "pose" in d.message]
+
+
+def test_animate_on_a_scene_without_a_pose_animation_is_reported_once(write_files, runtime_factory):
+    text = XML.replace("ENABLED", "1").replace("CYCLE", "cycleInterval").replace(
+        'receiver="path" FRACTION', f'receiver="Mover" {ANIMATE}')
     root = write_files({"p.xml": text})
     rt = runtime_factory(nauscat.load(str(root / "p.xml")))
     rt.frame_time = 1.0
     rt.render(3)
     (d,) = [d for d in rt.diagnostics if "ANIMATE" in d.message]
-    assert "route 'r1' sends ANIMATE (a fraction of its cycle) to scene 'Mover'" in d.message
-    assert "does not run Ogre pose or skeletal animation" in d.message
+    assert "route 'r1' sends ANIMATE to scene 'Mover', whose models have no Ogre pose animation" in d.message
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -132,3 +169,36 @@ def test_events_nauscat_does_not_run_are_refused_located(write_files, edit, mess
         nauscat.load(str(root / "p.xml"))
     d = next(d for d in info.value.diagnostics if message in d.message)
     assert d.severity == "error" and d.location.line_col[0] > 1
+
+
+def test_pose_influences_follow_nau3d_getinfluences():
+    from nauscat.geometry.ogreposes import influences
+
+    track = [(0.0, {0: 0.0}), (4.0, {0: 1.0, 1: 0.5}), (8.0, {1: 1.0})]
+    assert influences(track, 0.0) == {} and influences(track, -1.0) == {}  # at or before the first keyframe
+    assert influences(track, 9.0) == {}  # after the last
+    assert influences(track, 2.0) == {0: 0.5, 1: 0.25}  # pose 1 is absent (0) at the first keyframe
+    assert influences(track, 6.0) == {0: 0.5, 1: 0.75}  # pose 0 is absent at the last
+
+
+def test_pose_offsets_follow_the_meshs_vertex_order_and_bad_ones_are_located(tmp_path):
+    from nauscat.errors import LoadError
+    from nauscat.geometry import load_model
+
+    # faces use vertex 3 first: the mesh's vertices are 3, 1, 2 (0 is unused); the offset on vertex 2 lands on
+    # the mesh's third vertex
+    face = FACE.replace('<face v1="0" v2="1" v3="2"/><face v1="0" v2="2" v3="3"/>', '<face v1="3" v2="1" v3="2"/>') \
+        .replace('<faces count="2">', '<faces count="1">')
+    path = tmp_path / "f.mesh.xml"
+    path.write_text(face)
+    (mesh,), _ = load_model(str(path), lambda p, what: open(p, "rb").read())
+    np.testing.assert_allclose(mesh.poses.offsets[0], [[0, 0, 0], [1, 0, 0], [1, 0, 0]])
+    np.testing.assert_allclose(mesh.poses.positions(0.5)[:, 0], [0, 1.5, 1.5])  # time 4 of 8: influence 0.5
+    for bad, message in (('index="2" x="1"', "a pose offset names vertex 7, but the geometry has 4 vertices"),
+                         ('target="submesh" index="0"', "pose 'wide' targets submesh 3, which the mesh does not draw")):
+        broken = FACE.replace(bad, bad.replace('"2"', '"7"') if "target" not in bad else 'target="submesh" index="3"')
+        path.write_text(broken)
+        with pytest.raises(LoadError) as info:
+            load_model(str(path), lambda p, what: open(p, "rb").read())
+        d = info.value.diagnostics[0]
+        assert message in d.message and d.location.line_col[0] > 1

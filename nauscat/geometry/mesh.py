@@ -22,6 +22,7 @@ class Mesh:
     primitive: str  # "TRIANGLES" or "LINES"
     attributes: dict[str, np.ndarray] = field(default_factory=dict)
     indices: np.ndarray | None = None
+    poses: object | None = None  # an Ogre pose animation (ogreposes.MeshPoses), run on ANIMATE
 
     @property
     def vertex_count(self) -> int:

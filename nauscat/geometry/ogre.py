@@ -22,18 +22,20 @@ match. So nauscat reads them itself:
 One Mesh per submesh, its material the submesh's `material=` (`Default Ogre Material` when absent, as
 in Nau3D). Strips and fans become triangle lists (the first face gives three vertices, every later
 one a single vertex, as the format defines them). Normals are generated (area-weighted) when the
-vertices have none. Skeletons, poses and their animations are not run: the mesh is drawn in its bind
-pose, and the reader says so. Errors are located at the line of the element at fault."""
+vertices have none. Pose animations are read (ogreposes.py) and run when a route sends the scene
+ANIMATE; skeletons are not run: such a mesh is drawn in its bind pose, and the reader says so. Errors are located at the line of the element at fault."""
 from __future__ import annotations
 
 import numpy as np
 
 from ..errors import Diagnostic, LoadError, Location
 from .mesh import Mesh, MtlMaterial, smooth_normals, tangents
+from .ogreposes import MeshPoses, read_animations, read_poses
 
 DEFAULT_OGRE_MATERIAL = "Default Ogre Material"
 OPERATIONS = ("triangle_list", "triangle_strip", "triangle_fan")
 ANIMATION_TAGS = ("skeletonlink", "boneassignments", "poses", "animations", "skeleton")
+POSE_TAGS = ("poses", "animations")  # run (ogreposes.py); skeletons are not
 
 
 def is_ogre_xml(path: str) -> bool:
@@ -162,7 +164,7 @@ class _Reader:
         if names_el is not None:
             for sn in names_el.iterfind("submeshname"):
                 names[self.number(sn, "index", int)] = sn.get("name") or ""
-        meshes, materials = [], {}
+        meshes, materials, drawn = [], {}, {}  # drawn: submesh index -> (its mesh, geometry size, vertex order)
         for index, sub in enumerate(submeshes.iterfind("submesh")):
             material = sub.get("material") or DEFAULT_OGRE_MATERIAL
             operation = sub.get("operationtype") or "triangle_list"
@@ -183,21 +185,32 @@ class _Reader:
             if not len(tri):
                 continue
             meshes.append(self.mesh(names.get(index) or f"submesh{index}", material, attrs, tri))
+            drawn[index] = (meshes[-1], len(attrs["position"]), first_use(tri))
             materials.setdefault(material, MtlMaterial(material, source=self.path))
-        animated = [t for t in ANIMATION_TAGS if self.root.find(t) is not None or
-                    any(s.find(t) is not None for s in submeshes.iterfind("submesh"))]
+        self.attach_poses(drawn)
+        animated = [t for t in ANIMATION_TAGS if t not in POSE_TAGS and (self.root.find(t) is not None or
+                    any(s.find(t) is not None for s in submeshes.iterfind("submesh")))]
         if animated:
-            warn(f"the mesh's {', '.join('<' + t + '>' for t in animated)} are not run (Ogre skeletal and pose "
+            warn(f"the mesh's {', '.join('<' + t + '>' for t in animated)} are not run (Ogre skeletal "
                  "animation): it is drawn in its bind pose")
         if not meshes:
             self.fail("the mesh has no faces to draw", submeshes)
         return meshes, materials
 
+    def attach_poses(self, drawn: dict) -> None:
+        """Each drawn submesh's poses and the file's pose animations (ogreposes.py), run on ANIMATE."""
+        if self.root.find("poses") is None:
+            return
+        offsets = read_poses(self, self.root, {i: (count, order) for i, (_, count, order) in drawn.items()})
+        animations = read_animations(self, self.root)
+        for index, (mesh, _, _) in drawn.items():
+            if offsets.get(index):
+                mesh.poses = MeshPoses(index, mesh.attributes["position"][:, :3].copy(), offsets[index], animations)
+
     @staticmethod
     def mesh(name: str, material: str, attrs: dict[str, np.ndarray], tri: np.ndarray) -> Mesh:
         # only the vertices the faces use, numbered by first use (a shared geometry serves several submeshes)
-        used, first = np.unique(tri.reshape(-1), return_index=True)
-        order = used[np.argsort(first)]
+        order = first_use(tri)
         remap = np.full(len(attrs["position"]), -1, np.int64)
         remap[order] = np.arange(len(order))
         indices = remap[tri.reshape(-1)].astype(np.uint32)
@@ -223,6 +236,12 @@ class _Reader:
         for key in sorted(k for k in attrs if k.startswith("texCoord") and k != "texCoord0"):
             out[key] = attrs[key][order].astype(np.float32)
         return Mesh(name, material, "TRIANGLES", out, indices)
+
+
+def first_use(tri: np.ndarray) -> np.ndarray:
+    """The geometry's vertices the faces use, in the order they are first used (the mesh's vertex order)."""
+    used, first = np.unique(tri.reshape(-1), return_index=True)
+    return used[np.argsort(first)]
 
 
 KIND = "an Ogre mesh"  # what this reader reads (models.py's messages)

@@ -9,8 +9,9 @@ objects' own transforms stay, as in Nau3D's scenes (nau3d-format.md §4.7).
 Time is the runtime's clock (`Runtime.elapsed_seconds`: the wall clock, or frame × `frame_time`
 when a run is to be repeatable). A TimeSensor fires while the time is past secondsToStart; a looping
 one starts its cycle again after cycleInterval, one that does not loop stops there and its
-receivers keep the last values they got. A fraction routed to a scene as ANIMATE (Ogre pose and
-skeletal animation) is reported once: nauscat draws such scenes in their bind pose.
+receivers keep the last values they got. A fraction routed to a scene as ANIMATE plays its Ogre
+meshes' first pose animation at that fraction of its length (geometry/ogreposes.py); skeletal
+animation is not run.
 
 Nau3D's camera sends CAMERA_POSITION only when user input moves it, and without its position in the
 event (nau/src/nau/scene/camera.cpp: the event's data is never set); nauscat sends the position."""
@@ -92,9 +93,23 @@ class Animator:
                 target = self.sensors.get(route.receiver) or self.proximity.get(route.receiver)
                 target.switch(route.event_in == "ACTIVATE", self.t)
             elif route.event_in == "ANIMATE":
-                self.rt.warn_once(f"route '{route.name}' sends ANIMATE (a fraction of its cycle) to scene "
-                                  f"'{route.receiver}': nauscat does not run Ogre pose or skeletal animation, so "
-                                  "the scene stays in its bind pose", route.loc)
+                self._animate(route, float(value))
+
+    def _animate(self, route: m.Route, fraction: float) -> None:
+        """ANIMATE: each of the scene's meshes with an Ogre pose animation takes the positions of its
+        first animation at fraction x length (geometry/ogreposes.py); its vertex buffer, if made, is
+        rewritten. A scene with no pose animation is reported once and stays as it is."""
+        res = self.rt.resources
+        posed = [it.mesh for it in res.scene(route.receiver) if getattr(it.mesh, "poses", None) is not None]
+        if not posed:
+            self.rt.warn_once(f"route '{route.name}' sends ANIMATE to scene '{route.receiver}', whose models have "
+                              "no Ogre pose animation (nauscat does not run skeletal animation): it stays in its "
+                              "bind pose", route.loc)
+        for mesh in posed:
+            mesh.attributes["position"][:, :3] = mesh.poses.positions(fraction)
+            buffers = res.vbos.get(id(mesh), (None, None))[0]
+            if buffers is not None:
+                buffers["position"].write(np.ascontiguousarray(mesh.attributes["position"], dtype="f4").tobytes())
 
     def _refresh_draw_items(self, moved: dict[int, np.ndarray]) -> None:
         """Draw items keep a normal matrix and a centre (ORDER_TYPE sorting): follow the new model."""
