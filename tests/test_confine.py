@@ -255,3 +255,77 @@ def test_print_is_bounded_in_bytes(write_files, runtime_factory):
                                  '  local s = string.rep("x", 5 * 1024 * 1024)\n  for i = 1, 200 do print(s) end')
     assert "print: the scripts printed more than 1024 KiB in all" in str(error) and seconds < 3
     assert error.diagnostics[0].location.line_col[0] == 3
+
+
+# ------------------------------------------------------------------------------- 2, 9. models
+TRI_GLTF = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "buffers": [{"uri": "tri.bin", "byteLength": 36}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "max": [1, 1, 0], "min": [0, 0, 0]}]}
+TRI_BIN = bytes().join(__import__("struct").pack("<3f", *v) for v in ((0, 0, 0), (1, 0, 0), (0, 1, 0)))
+
+
+def model_reader(root):
+    """A project's model reader: nauscat's one file-opening path with the project-folder rule."""
+    from nauscat.files import Access
+
+    access = Access(str(root))
+    return lambda path, what: access.read(path, f"{what} file")
+
+
+def gltf(folder, uri):
+    import json
+
+    doc = json.loads(json.dumps(TRI_GLTF))
+    doc["buffers"][0]["uri"] = uri
+    (folder / "tri.gltf").write_text(json.dumps(doc))
+    return folder / "tri.gltf"
+
+
+def test_a_gltf_reads_its_buffer_beside_it(tmp_path):
+    from nauscat.geometry.models import load_model
+
+    (tmp_path / "tri.bin").write_bytes(TRI_BIN)
+    meshes, _ = load_model(str(gltf(tmp_path, "tri.bin")), model_reader(tmp_path))
+    assert len(meshes) == 1 and meshes[0].attributes["position"][:, :3].max() == 1.0
+
+
+@pytest.mark.parametrize("where", ["outside", "fifo", "link"])
+def test_a_gltf_buffer_goes_through_the_access_rule(tmp_path, where):
+    """Its URI once made Assimp read any file with no warning, or block on a FIFO."""
+    from nauscat.errors import LoadError
+    from nauscat.geometry.models import load_model
+
+    project = tmp_path / "proj"
+    project.mkdir()
+    secret = tmp_path / "x.bin"
+    secret.write_bytes(TRI_BIN)
+    uri = {"outside": "../../../../../../../.." + str(secret), "fifo": "pipe.bin", "link": "link.bin"}[where]
+    os.mkfifo(project / "pipe.bin")
+    os.symlink(secret, project / "link.bin")
+    t0 = time.monotonic()
+    with pytest.raises(LoadError) as info:
+        load_model(str(gltf(project, uri)), model_reader(project))
+    assert time.monotonic() - t0 < 10
+    text = str(info.value)
+    assert ("leads outside the project's folder" in text) if where != "fifo" else ("FIFO" in text), text
+
+
+PLY_BAD_INDEX = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                 "3 0 1 99999999\n")
+
+
+def test_a_model_that_crashes_assimp_is_a_located_error(tmp_path):
+    """A PLY face index past the vertices segfaulted Assimp, and with it the caller's process."""
+    from nauscat.errors import LoadError
+    from nauscat.geometry.models import load_model
+
+    (tmp_path / "bad.ply").write_text(PLY_BAD_INDEX)
+    with pytest.raises(LoadError) as info:
+        load_model(str(tmp_path / "bad.ply"), model_reader(tmp_path))
+    (error,) = info.value.errors
+    assert error.location.path.endswith("bad.ply")
+    assert "Assimp crashed" in error.message or "past its 3 vertices" in error.message or "Assimp:" in error.message

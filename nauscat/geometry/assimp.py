@@ -13,15 +13,13 @@ own AssimpLoader reads them (nau/src/nau/loader/assimpLoader.cpp):
 - every node's mesh is placed by the node's transform accumulated from the root (here baked into the
   vertices, so a mesh two nodes name is drawn twice).
 
-Assimp reads from a path, never from memory, in this binding: `load_assimp` is given the model's bytes,
-already read through the project's access rule (a regular file, bounded, the project-folder rule),
-and hands Assimp a private temporary copy of exactly those bytes. Assimp therefore never opens a file
-the rule has not passed, and cannot block on a FIFO or follow a file replaced after the check. Files a
-model would pull in beside itself (a Collada external reference) are not there, on purpose."""
+Assimp runs in a process of its own on a private folder holding only the model and the files it names
+that nauscat has read through the project's access rule (geometry/assimp_process.py): it never opens
+a file the rule has not passed, cannot block on a FIFO, and a model that crashes it is a located
+error, not the caller's death."""
 from __future__ import annotations
 
 import os
-import tempfile
 from typing import Callable
 
 import numpy as np
@@ -52,27 +50,17 @@ def swap_yz(v: np.ndarray) -> np.ndarray:
     return np.stack([v[:, 0], -v[:, 2], v[:, 1]], axis=1)
 
 
-def import_bytes(path: str, data: bytes, quotable: bool = True):
-    """Assimp's scene for the model `path` whose bytes are `data` (see the module docstring)."""
+def import_bytes(path: str, data: bytes, quotable: bool = True, read: Callable[[str, str], bytes] | None = None):
+    """Assimp's scene for the model `path` whose bytes are `data` (see the module docstring); `read`
+    reads the files the model names (a glTF's buffers) through the project's access rule."""
     try:
         import assimp_py as ai
     except ImportError:  # pragma: no cover - assimp-py is a core dependency
         raise LoadError(f"cannot read model {path}: the assimp-py package (Assimp) is not installed; "
                         "pip install assimp-py", Location(path_override=path)) from None
-    name = os.path.basename(path) or "model"
-    with tempfile.TemporaryDirectory(prefix="nauscat-model-") as folder:
-        copy = os.path.join(folder, name)
-        with open(copy, "wb") as fh:
-            fh.write(data)
-        try:
-            scene = ai.import_file(copy, _flags(ai))
-        except Exception as exc:  # the binding raises RuntimeError with Assimp's reason
-            reason = str(exc).replace(copy, path).replace(folder, os.path.dirname(path))
-            if not quotable:
-                reason = ("its reason is not shown for a file outside the project's folder (pass --allow-outside "
-                          "FOLDER to see it)")
-            raise LoadError(f"cannot read model {path}: Assimp: {reason}", Location(path_override=path)) from None
-    return ai, scene
+    from .assimp_process import read_scene
+
+    return read_scene(path, data, _flags(ai), read, quotable)
 
 
 KIND = "an Assimp model"  # what this reader reads (models.py's messages)
@@ -80,17 +68,18 @@ SWAPS_YZ = True  # whether SWAP_YZ applies (Nau3D: its Assimp loader only)
 
 
 def read_model(path, read, swap_yz, warnings, quotable, room):
-    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes."""
-    return load_assimp(path, read(path, "model"), swap_yz, warnings, quotable, room)
+    """The entry models.py calls (formats.READERS): `read(path, what)` gives a file's bytes (the
+    model's, and those of the files it names)."""
+    return load_assimp(path, read(path, "model"), swap_yz, warnings, quotable, room, read)
 
 
 def load_assimp(path: str, data: bytes, swap: bool = False, warnings: list[str] | None = None,
-                quotable: bool = True, room: Callable[[int, str], None] | None = None
-                ) -> tuple[list[Mesh], dict[str, MtlMaterial]]:
+                quotable: bool = True, room: Callable[[int, str], None] | None = None,
+                read: Callable[[str, str], bytes] | None = None) -> tuple[list[Mesh], dict[str, MtlMaterial]]:
     """Meshes (one per drawn node mesh, transforms baked in) and their materials by name.
     `room(nbytes, what)` is asked before the vertex arrays are built (it raises when they do not
     fit the memory that is left)."""
-    ai, scene = import_bytes(path, data, quotable)
+    scene = import_bytes(path, data, quotable, read)
     where = Location(path_override=path)
     def warn(msg: str) -> None:
         if warnings is not None:
@@ -149,28 +138,24 @@ def _placements(root) -> list[tuple[int, np.ndarray]]:
 
 def _mesh(src, material_names: list[str], index: int, swap: bool) -> Mesh:
     n = src.num_vertices
-    pos3 = np.asarray(src.vertices, dtype=np.float32).reshape(n, 3).astype(np.float64)
-    normal = (np.asarray(src.normals, dtype=np.float32).reshape(n, 3).astype(np.float64) if src.normals is not None
-              else np.zeros((n, 3)))
+    pos3 = src.vertices.astype(np.float64)
+    normal = src.normals.astype(np.float64) if src.normals is not None else np.zeros((n, 3))
     if swap:
         pos3, normal = swap_yz(pos3), swap_yz(normal)
     pos = np.ones((n, 4), np.float32)
     pos[:, :3] = pos3
     attrs = {"position": pos, "normal": normal.astype(np.float32)}
-    texcoords = src.texcoords or []
-    if texcoords and texcoords[0] is not None:
-        comps = int((src.num_uv_components or [2])[0]) or 2
-        uv = np.asarray(texcoords[0], dtype=np.float32).reshape(n, -1)[:, :2]
-        if comps < 2:
+    if src.texcoords is not None and src.texcoords.shape[1] >= 1:
+        uv = src.texcoords[:, :2]
+        if src.uv_components < 2 or uv.shape[1] < 2:
             uv = np.hstack([uv[:, :1], np.zeros((n, 1), np.float32)])
         attrs["texCoord0"] = np.ascontiguousarray(uv, dtype=np.float32)
     else:
         attrs["texCoord0"] = np.zeros((n, 2), np.float32)
-    colours = src.colors or []
-    if colours and colours[0] is not None:
-        attrs["color"] = np.asarray(colours[0], dtype=np.float32).reshape(n, 4)
-    indices = np.asarray(src.indices, dtype=np.uint32).reshape(-1).copy()
-    if texcoords and texcoords[0] is not None and len(indices):
+    if src.colors is not None:
+        attrs["color"] = np.array(src.colors, dtype=np.float32)
+    indices = np.array(src.indices, dtype=np.uint32).reshape(-1)
+    if src.texcoords is not None and len(indices):
         attrs["tangent"] = tangents(pos3, attrs["normal"].astype(np.float64),
                                      attrs["texCoord0"].astype(np.float64), indices)
     material = material_names[src.material_index] if 0 <= src.material_index < len(material_names) \
@@ -197,10 +182,8 @@ def _material(path: str, mat: dict, materials: dict[str, MtlMaterial], warn) -> 
     if mat.get("SHININESS") is not None:
         out.shininess = float(mat["SHININESS"])
     folder = os.path.dirname(path)
-    import assimp_py as ai
-
     for kind, unit in TEXTURE_UNITS.items():
-        files = (mat.get("TEXTURES") or {}).get(getattr(ai, f"TextureType_{kind}"))
+        files = (mat.get("TEXTURES") or {}).get(kind)
         if not files:
             continue
         file = str(files[0])

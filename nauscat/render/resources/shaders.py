@@ -61,74 +61,81 @@ class Source:
 def expand(paths: list[str], origin: Location | None = None, access: Access | None = None) -> Source:
     """Concatenate a stage's files, expanding includes; the first `#version` is hoisted to the top.
     Every file is read through `access`: an #include outside the project's folder is an error."""
-    access = access or Access()
-    out = Source("")
-    body: list[str] = []
-    version: list[str] = []
-    size = [0]
-    read: dict[str, list[str]] = {}
-
-    def add(text: str, idx: int, line: int) -> None:
-        body.append(text)
-        out.table.append((idx, line))
-        size[0] += len(text) + 1
-        if size[0] > MAX_EXPANDED_BYTES:
-            raise ShaderError(f"the #include expansion of {paths[0]} passes {MAX_EXPANDED_BYTES // 2 ** 20} MiB (a file "
-                              "included again and again?): nauscat refuses it before the GL driver sees it",
-                              Location.at(out.files[idx], line))
-
-    def file_index(path: str, lines: list[str]) -> int:
-        if path not in out.files:
-            out.files.append(path)
-            out.lines.append(lines if access.quotable(path) else None)
-        return out.files.index(path)
-
-    def emit(path: str, stack: tuple[str, ...], where: Location | None, included: bool) -> None:
-        if len(stack) > MAX_INCLUDE_DEPTH:
-            raise ShaderError(f"#include nesting deeper than {MAX_INCLUDE_DEPTH}: {' -> '.join(stack)}", where)
-        what = "#include file" if included else "shader file"
-        lines = read.get(path)
-        if lines is None:  # each file is read once per stage, however often it is included
-            try:
-                raw = access.read(path, what, where, must_be_inside=included)
-            except LoadError as exc:
-                raise ShaderError(exc.diagnostics) from None
-            lines = read[path] = raw.decode("utf-8", errors="replace").splitlines()
-        idx = file_index(path, lines)
-        add(f"#line 1 {idx}", idx, 1)
-        for number, line in enumerate(lines, start=1):
-            if _VERSION.match(line):
-                if not version:
-                    version.append(line)
-                add("", idx, number)  # keep numbering
-                continue
-            if _USER_LINE.match(line):  # it would make the compiler's positions point elsewhere
-                out.notes.append(Diagnostic("warning", "#line is not passed to the compiler: nauscat locates "
-                                            "messages in the files as written", Location.at(path, number)))
-                add("", idx, number)
-                continue
-            inc = _INCLUDE.match(line)
-            if inc:
-                target = os.path.normpath(os.path.join(os.path.dirname(path), inc.group(1)))
-                here = Location.at(path, number, line.index("#") + 1)
-                if target in stack:
-                    raise ShaderError(f"#include cycle: {' -> '.join(stack + (target,))}", here)
-                if not os.path.exists(target):
-                    raise ShaderError(f"#include file not found: '{inc.group(1)}' (looked for {target})", here)
-                emit(target, stack + (target,), here, included=True)
-                add(f"#line {number + 1} {idx}", idx, number)
-                continue
-            add(line, idx, number)
-
+    ex = _Expansion(paths[0], access or Access())
     for p in paths:
-        emit(p, (p,), origin, included=False)
-    if not version:
+        ex.emit(p, (p,), origin, included=False)
+    if not ex.version:
         raise ShaderError(f"{paths[0]} has no #version line; nauscat needs '#version 330' or later "
                           "(it adds no header, like Nau3D)", Location.at(paths[0], 1))
-    if version:  # the hoisted #version is line 1 of the text
-        out.table.insert(0, out.table[0] if out.table else (0, 1))
-    out.text = "\n".join(version + body) + "\n"
+    out = ex.out
+    out.table.insert(0, out.table[0] if out.table else (0, 1))  # the hoisted #version is line 1
+    out.text = "\n".join(ex.version + ex.body) + "\n"
     return out
+
+
+class _Expansion:
+    """One stage's #include expansion: its text, its line table, and the bound on its size."""
+
+    def __init__(self, first: str, access: Access):
+        self.first, self.access = first, access
+        self.out = Source("")
+        self.body: list[str] = []
+        self.version: list[str] = []
+        self.size = 0
+        self.read: dict[str, list[str]] = {}
+
+    def add(self, text: str, idx: int, line: int) -> None:
+        self.body.append(text)
+        self.out.table.append((idx, line))
+        self.size += len(text) + 1
+        if self.size > MAX_EXPANDED_BYTES:
+            raise ShaderError(f"the #include expansion of {self.first} passes {MAX_EXPANDED_BYTES // 2 ** 20} MiB (a "
+                              "file included again and again?): nauscat refuses it before the GL driver sees it",
+                              Location.at(self.out.files[idx], line))
+
+    def lines_of(self, path: str, where: Location | None, included: bool) -> int:
+        lines = self.read.get(path)
+        if lines is None:  # each file is read once per stage, however often it is included
+            what = "#include file" if included else "shader file"
+            try:
+                raw = self.access.read(path, what, where, must_be_inside=included)
+            except LoadError as exc:
+                raise ShaderError(exc.diagnostics) from None
+            lines = self.read[path] = raw.decode("utf-8", errors="replace").splitlines()
+        if path not in self.out.files:
+            self.out.files.append(path)
+            self.out.lines.append(lines if self.access.quotable(path) else None)
+        return self.out.files.index(path)
+
+    def emit(self, path: str, stack: tuple[str, ...], where: Location | None, included: bool) -> None:
+        if len(stack) > MAX_INCLUDE_DEPTH:
+            raise ShaderError(f"#include nesting deeper than {MAX_INCLUDE_DEPTH}: {' -> '.join(stack)}", where)
+        idx = self.lines_of(path, where, included)
+        self.add(f"#line 1 {idx}", idx, 1)
+        for number, line in enumerate(self.read[path], start=1):
+            if _VERSION.match(line):
+                if not self.version:
+                    self.version.append(line)
+                self.add("", idx, number)  # keep numbering
+            elif _USER_LINE.match(line):  # it would make the compiler's positions point elsewhere
+                self.out.notes.append(Diagnostic("warning", "#line is not passed to the compiler: nauscat locates "
+                                                 "messages in the files as written", Location.at(path, number)))
+                self.add("", idx, number)
+            elif _INCLUDE.match(line):
+                self.include(path, line, number, stack, idx)
+            else:
+                self.add(line, idx, number)
+
+    def include(self, path: str, line: str, number: int, stack: tuple[str, ...], idx: int) -> None:
+        name = _INCLUDE.match(line).group(1)
+        target = os.path.normpath(os.path.join(os.path.dirname(path), name))
+        here = Location.at(path, number, line.index("#") + 1)
+        if target in stack:
+            raise ShaderError(f"#include cycle: {' -> '.join(stack + (target,))}", here)
+        if not os.path.exists(target):
+            raise ShaderError(f"#include file not found: '{name}' (looked for {target})", here)
+        self.emit(target, stack + (target,), here, included=True)
+        self.add(f"#line {number + 1} {idx}", idx, number)
 
 
 def compile_error(message: str, sources: dict[str, Source], program_loc: Location | None) -> ShaderError:
