@@ -153,7 +153,9 @@ def test_per_pixel_ground_is_the_formula_with_the_unscaled_term(runtime_factory,
             if not drawn[row, col] or np.linalg.norm(points[row, col] - cam) > 0.5 * horizon:
                 continue  # the near half of the ground: 24-bit depth places the far half too coarsely
             expected = oneil_ground_from_atmosphere(cam, points[row, col], inner, outer, sun)
-            np.testing.assert_allclose(gpu[row, col], expected, rtol=2e-3, atol=2e-4)
+            # float32 world positions at radius 1e4 are 1e-3 apart, the camera 1 unit up: of 60 pixels the
+            # median is 2e-4 off, the worst 2.0e-3 on Nau3D's sphere mesh (1.6e-3 on the one before)
+            np.testing.assert_allclose(gpu[row, col], expected, rtol=3e-3, atol=2e-4)
             consistent = oneil_ground_from_atmosphere(cam, points[row, col], inner, outer, sun, consistent=True)
             ratios.append(consistent[1] / expected[1])
             checked += 1

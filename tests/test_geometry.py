@@ -82,22 +82,42 @@ def test_square():
 
 @pytest.mark.parametrize("slices,stacks", [(10, 10), (3, 2), (16, 7)])
 def test_sphere(slices, stacks):
+    # Nau3D's sphere.cpp: SLICES x STACKS quads on a (STACKS + 1) x (SLICES + 1) vertex grid
     s = sphere(slices, stacks)
     check_layout(s)
     pos = s.attributes["position"][:, :3]
-    assert s.vertex_count == slices * stacks
-    assert len(s.indices) == (slices - 1) * (stacks - 1) * 6
+    cols, rows = slices + 1, stacks + 1
+    assert s.vertex_count == cols * rows
+    assert len(s.indices) == slices * stacks * 6
     assert np.allclose(np.linalg.norm(pos, axis=1), 1.0, atol=1e-6)
     assert np.allclose(s.attributes["normal"], pos, atol=1e-6)
-    uv = s.attributes["texCoord0"].reshape(stacks, slices, 2)
-    assert np.allclose(uv[0, :, 0], np.arange(slices) / (slices - 1))
-    assert np.allclose(uv[:, 0, 1], np.arange(stacks) / (stacks - 1))
+    uv = s.attributes["texCoord0"].reshape(rows, cols, 2)
+    assert np.allclose(uv[0, :, 0], np.arange(cols) / slices)
+    assert np.allclose(uv[:, 0, 1], np.arange(rows) / stacks)
     assert uv.min() == 0.0 and uv.max() == 1.0
-    grid_pos = pos.reshape(stacks, slices, 3)
+    grid_pos = pos.reshape(rows, cols, 3)
     assert np.allclose(grid_pos[:, 0], grid_pos[:, -1], atol=1e-6)  # seam duplicated
     assert np.allclose(grid_pos[0], [0, -1, 0], atol=1e-6) and np.allclose(grid_pos[-1], [0, 1, 0], atol=1e-6)
-    if slices > 3:  # slices=3 is a flat "lens": its triangles have no outside
-        assert check_outward_winding(s, lambda c: c) > 0
+    # the equator ring (when there is one) is SLICES equal steps of longitude from +Z towards +X
+    if stacks % 2 == 0:
+        ring = grid_pos[stacks // 2]
+        angles = np.arctan2(ring[:, 0], ring[:, 2]) % (2 * np.pi)
+        assert np.allclose(angles[:-1], 2 * np.pi * np.arange(slices) / slices, atol=1e-6)
+    assert check_outward_winding(s, lambda c: c) > 0
+
+
+def test_sphere_quads_are_cut_along_nau3ds_diagonal():
+    # sphere.cpp's index loop: (i, j) (i, j+1) (i+1, j), then (i, j+1) (i+1, j+1) (i+1, j); per-vertex
+    # colours interpolate over these triangles, so the other diagonal shows other facets (the limb view
+    # differed from Nau3D's by 1.2 levels on average, 2 % of pixels > 24 levels, before this)
+    s = sphere(4, 3)
+    cols = 5
+    tris = np.asarray(s.indices).reshape(-1, 3)
+    assert tris[0].tolist() == [0, 1, cols] and tris[1].tolist() == [1, cols + 1, cols]
+    i, j = 1, 2  # any quad: the same pattern
+    k = 2 * (i * 4 + j)
+    a = i * cols + j
+    assert tris[k].tolist() == [a, a + 1, a + cols] and tris[k + 1].tolist() == [a + 1, a + cols + 1, a + cols]
 
 
 def test_sphere_and_grid_validation():
@@ -107,7 +127,7 @@ def test_sphere_and_grid_validation():
     for bad in [dict(divisions=0), dict(length=0.0), dict(length=-1), dict(length=float("nan"))]:
         with pytest.raises(ValueError, match="grid"):
             grid(**bad)
-    assert sphere(5.0, 3.0).vertex_count == 15  # integral floats from XML are fine
+    assert sphere(5.0, 3.0).vertex_count == 24  # integral floats from XML are fine
 
 
 def test_grid():

@@ -95,14 +95,16 @@ def grid(divisions: int = 10, length: float = 1.0, material: str = DEFAULT_MATER
 
 
 def sphere(slices: int = 10, stacks: int = 10, material: str = DEFAULT_MATERIAL) -> Mesh:
-    """Unit sphere as a (stacks x slices) vertex grid, Nau3D style.
+    """Unit sphere of `slices` x `stacks` quads on a (stacks + 1) x (slices + 1) vertex grid, as Nau3D's
+    sphere.cpp builds it (the same vertices and the same diagonal in each quad, so that what a shader
+    computes per vertex interpolates to the same pixels: bench/results/parity/nau3d-port.md).
 
     The seam column is duplicated (first and last slice coincide) so texCoord0 can run
     0..1 in both directions; row 0 is the south pole (y=-1), so t grows upwards.
     Pole rows collapse to one point: their triangles are degenerate but harmless.
     """
-    slices = _count(slices, "sphere slices", 3)
-    stacks = _count(stacks, "sphere stacks", 2)
+    slices = _count(slices, "sphere slices", 3) + 1  # Nau3D's sphere.cpp: SLICES segments, SLICES + 1 columns
+    stacks = _count(stacks, "sphere stacks", 2) + 1
     s = np.arange(slices) / (slices - 1)
     t = np.arange(stacks) / (stacks - 1)
     ss, tt = np.meshgrid(s, t)  # rows = stacks, columns = slices
@@ -119,7 +121,8 @@ def sphere(slices: int = 10, stacks: int = 10, material: str = DEFAULT_MATERIAL)
     i, j = np.meshgrid(np.arange(stacks - 1), np.arange(slices - 1), indexing="ij")
     a = (i * slices + j).reshape(-1)
     b, c, d = a + 1, a + slices + 1, a + slices
-    tris = np.stack([a, b, c, a, c, d], axis=1).reshape(-1)
+    # each quad cut along its (i, j+1)-(i+1, j) diagonal, as Nau3D's: per-vertex colours interpolate alike
+    tris = np.stack([a, b, d, b, c, d], axis=1).reshape(-1)
     return _mesh("sphere", material, pos, pos, uv, tangent.reshape(-1, 4), tris)
 
 

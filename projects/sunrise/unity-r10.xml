@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- A variant, not Scrawk's scene: the Unity port's sunrise at O'Neil's radius 10 / 10.25 with the camera 0.01 up (0.04 of the thickness), the scale nauscat first ran it at. It shows the ground shaders' unit inconsistency at work: their camera-density term exp((Ri - h)/fScaleDepth) is in unscaled units, exp(-0.04) = 0.96 here against exp(-4) = 0.018 at Scrawk's radius 10000 (unity.xml), so the same shaders give a bright ground here and a dark green one there. Pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees above the camera's true horizontal (the visible horizon dips 2.56 degrees from 0.01 up: -1.44, +4.56, +27.56 above it); --pipeline NAME. Unity port: GroundFromAtmosphere and SkyFromAtmosphere, per vertex, 2 samples, ESun 20. -->
+<!-- A variant, not Scrawk's scene: the Unity port's sunrise at O'Neil's radius 10 / 10.25 with the camera 0.01 up (0.04 of the thickness), the scale nauscat first ran it at. It shows the ground shaders' unit inconsistency at work: their camera-density term exp((Ri - h)/fScaleDepth) is in unscaled units, exp(-0.04) = 0.96 here against exp(-4) = 0.018 at Scrawk's radius 10000 (unity.xml), so the same shaders give a bright ground here and a dark green one there. Pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees above the camera's true horizontal (the visible horizon dips 2.56 degrees from 0.01 up: -1.44, +4.56, +27.56 above it); PROJECT.xml#NAME. Unity port: GroundFromAtmosphere and SkyFromAtmosphere, per vertex, 2 samples, ESun 20. -->
 <project name="Sunrise (Unity port at radius 10)" width="512" height="512">
 	<assets>
 		<constants>
@@ -9,8 +9,8 @@
 			<constant name="KR" value="0.0025" />
 			<constant name="KM" value="0.0010" sweep="0.0010 0" sweepGroup="mie" />
 			<constant name="SAMPLES" value="2" sweep="1 2 3 5 10 20" />  <!-- samples per ray; -D SAMPLES=10 for more -->
-			<constant name="EARTH_SLICES" value="256" sweep="32 96 256" sweepGroup="tessellation" />  <!-- fine enough that the camera stays above the facets -->
-			<constant name="EARTH_STACKS" value="128" sweep="21 64 171" sweepGroup="tessellation" />
+			<constant name="EARTH_SLICES" value="255" sweep="32 96 256" sweepGroup="tessellation" />  <!-- fine enough that the camera stays above the facets -->
+			<constant name="EARTH_STACKS" value="127" sweep="21 64 171" sweepGroup="tessellation" />  <!-- 255 x 127 quads: the mesh this variant was made with (a SPHERE's counts are quads, as in Nau3D); an odd count keeps the camera over the middle of a quad: 128, a vertex ring right under it, darkens this per-vertex ground from green 147 to 108 -->
 			<constant name="SKY_SLICES" value="128" sweep="32 96 256" sweepGroup="tessellation" />
 			<constant name="SKY_STACKS" value="96" sweep="21 64 171" sweepGroup="tessellation" />
 		</constants>
