@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (--pipeline NAME). The fixed variant of the Unity port's math, per pixel. -->
+<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (PROJECT.xml#NAME). The fixed variant of the Unity port's math, per pixel. -->
 <project name="Sunrise (fixed variant)" width="512" height="512">
 	<assets>
 		<constants>

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (--pipeline NAME). nauscat's star-field extension of O'Neil's demo (not the demo: gpugems.xml is): the demo's shaders, a star sphere through SpaceFromAtmosphere with the sky ADDED over it (the ONE/ONE blend the demo sets up but leaves disabled), so the stars show even in daylight; HDR pass. -->
+<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (PROJECT.xml#NAME). nauscat's star-field extension of O'Neil's demo (not the demo: gpugems.xml is): the demo's shaders, a star sphere through SpaceFromAtmosphere with the sky ADDED over it (the ONE/ONE blend the demo sets up but leaves disabled), so the stars show even in daylight; HDR pass. -->
 <project name="Sunrise (GPU Gems 2 demo, star-field extension)" width="512" height="512">
 	<assets>
 		<constants>

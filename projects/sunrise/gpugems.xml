@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (--pipeline NAME). O'Neil's demo shaders at the demo's own scale (radius 10 / 10.25), the moon-glow quad at z = -50 through SpaceFromAtmosphere (below the ground from here), the sky replacing what is behind it (the demo leaves blending off: no stars, no moon through the sky), HDR pass. gpugems-stars.xml is nauscat's extension with a star field seen through an added sky. -->
+<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (PROJECT.xml#NAME). O'Neil's demo shaders at the demo's own scale (radius 10 / 10.25), the moon-glow quad at z = -50 through SpaceFromAtmosphere (below the ground from here), the sky replacing what is behind it (the demo leaves blending off: no stars, no moon through the sky), HDR pass. gpugems-stars.xml is nauscat's extension with a star field seen through an added sky. -->
 <project name="Sunrise (GPU Gems 2 demo)" width="512" height="512">
 	<assets>
 		<constants>

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (--pipeline NAME). Per-pixel evaluation of the Unity port's math. -->
+<!-- A sunrise seen from the ground (the seed's Figure 8): the camera on the ground looking at the horizon towards the sun; pipelines 'below', 'rising' and 'high' put the sun at -4, +2 and +25 degrees (PROJECT.xml#NAME). Per-pixel evaluation of the Unity port's math. -->
 <project name="Sunrise (Unity port, per pixel)" width="512" height="512">
 	<assets>
 		<constants>
