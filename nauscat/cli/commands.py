@@ -60,6 +60,10 @@ def cmd_validate(args, options) -> int:
     note = _scripts_note(project)
     if note:
         say(note)
+    if getattr(args, "nau3d", False):
+        from .nau3d import nau3d_listing
+
+        nau3d_listing(project)
     passes = sum(len(p.passes) for p in project.pipelines)
     names = ", ".join(p.name + (" (active)" if p.name == project.active_pipeline else "") for p in project.pipelines)
     say(f"{args.project}: ok — project '{project.name}', {len(project.pipelines)} pipeline(s) ({names}), {passes} pass(es), "
@@ -115,7 +119,8 @@ def cmd_render(args, options) -> int:
                                f"{', '.join(project.attachments()) or '(none)'}")
         keep = (found,)
     runtime = Runtime(project, size=args.size, backend="window" if args.window else "egl",
-                      pipeline=target.pipeline, keep=keep, allow_scripts=options.allow_scripts)
+                      pipeline=target.pipeline, keep=keep, allow_scripts=options.allow_scripts,
+                      glsl_compat=getattr(args, "glsl_compat", False))
     runtime.frame_time = args.frame_time
     if args.save_folder:
         if not os.path.isdir(args.save_folder):
@@ -217,7 +222,7 @@ def cmd_capture(args, options) -> int:
     target = target_of(args)
     project = target.load(options)
     cap = capture(project, size=args.size, frames=args.frames, pipeline=target.pipeline,
-                  allow_scripts=options.allow_scripts)
+                  allow_scripts=options.allow_scripts, glsl_compat=getattr(args, "glsl_compat", False))
     manifest = save(cap, args.output)
     ran = [p for p in cap.passes if p.status == "ran"]
     for p in cap.passes:
@@ -348,3 +353,12 @@ def cmd_reference(args, options) -> int:
 
 COMMANDS = {"stability": cmd_stability, "bench": cmd_bench, "reference": cmd_reference, "render": cmd_render, "validate": cmd_validate, "plan": cmd_plan, "info": cmd_info,
             "capture": cmd_capture, "diff": cmd_diff}
+
+
+def _export(args) -> int:
+    from .nau3d import cmd_export
+
+    return cmd_export(args)
+
+
+COMMANDS["export"] = _export

@@ -124,6 +124,14 @@ def _running(p: argparse.ArgumentParser) -> None:
     p.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
 
 
+def _compat(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--glsl-compat", action="store_true",
+                   help="rewrite what only NVIDIA's permissive GLSL compiler accepts, each a located warning: enable "
+                        "GL_ARB_shading_language_420pack for C-style initialisers, make a uniform declared vec3 in "
+                        "one stage and vec4 in another vec4, lower #version 460 when no 4.60 feature is used "
+                        "(default: refuse such shaders)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="nauscat", description="Run Nau3D-style XML projects headless on moderngl, "
                                      "compare ports pass by pass, and measure them against physics.",
@@ -139,6 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     _project(r)
     _running(r)
     r.add_argument("-o", "--output", help="PNG file to write (required unless --window)")
+    _compat(r)
     r.add_argument("--size", type=_size, help="output size WIDTHxHEIGHT (default: the project's; targets of a fixed "
                                               "SIZE keep theirs)")
     r.add_argument("--frames", type=_positive, default=1, help="frames to render before reading (default 1)")
@@ -162,6 +171,17 @@ def build_parser() -> argparse.ArgumentParser:
     v = command("validate", "load and check a project without OpenGL")
     _project(v)
     v.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
+    v.add_argument("--nau3d", action="store_true",
+                   help="also list, located, every construct Nau3D itself does not read (nauscat's extensions) "
+                        "or fails on, and what `export --nau3d` writes instead")
+
+    e = command("export", "write a project in another engine's form")
+    _project(e)
+    e.add_argument("--nau3d", action="store_true", required=True,
+                   help="a plain Nau3D project that Nau3D's own GLUT demo opens (the only form so far)")
+    e.add_argument("-o", "--output", required=True, help="the folder to write (created; files in it are replaced)")
+    e.add_argument("--size", type=_size, help="the output size WIDTHxHEIGHT, also of size=\"output\" targets "
+                                              "(default: the project's)")
 
     p = command("plan", "print which passes run, what each reads and writes, and what is skipped and why")
     _project(p)
@@ -171,6 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     _project(c)
     _running(c)
     c.add_argument("-o", "--output", required=True, help="the capture folder to write (replaced when complete)")
+    _compat(c)
     c.add_argument("--size", type=_size, help="output size WIDTHxHEIGHT (default: the project's)")
     c.add_argument("--frames", type=_positive, default=1, help="frames to render; the last one is captured")
 

@@ -11,11 +11,12 @@ from ...project.plan import OUTPUT
 
 
 def capture(project: m.Project, size=None, frames: int = 1, pipeline: str | None = None, ctx=None,
-            camera_overrides: dict[str, dict] | None = None, allow_scripts: bool = False) -> Capture:
+            camera_overrides: dict[str, dict] | None = None, allow_scripts: bool = False,
+            glsl_compat: bool = False) -> Capture:
     """Render `frames` frames and snapshot every pass of the last one."""
     from .runtime import Runtime
 
-    rt = Runtime(project, size=size, pipeline=pipeline, ctx=ctx, allow_scripts=allow_scripts)
+    rt = Runtime(project, size=size, pipeline=pipeline, ctx=ctx, allow_scripts=allow_scripts, glsl_compat=glsl_compat)
     try:
         for name, values in (camera_overrides or {}).items():
             if name in rt.cameras:

@@ -54,8 +54,9 @@ class Runtime:
 
     def __init__(self, project: m.Project, size: tuple[int, int] | None = None, backend: str = "egl",
                  pipeline: str | None = None, keep: tuple[str, ...] = (), ctx=None, max_memory: int | None = None,
-                 allow_scripts: bool = False):
+                 allow_scripts: bool = False, glsl_compat: bool = False):
         self.project = project
+        self.glsl_compat = glsl_compat  # --glsl-compat (resources/glslcompat.py)
         check_consent(project, allow_scripts)
         self.size = tuple(size) if size else (project.width, project.height)
         if not side_in_range(*self.size):
@@ -103,6 +104,7 @@ class Runtime:
         self.materials = Materials(project)
         spent, limit = self._budget
         self.resources = Resources(self.ctx, project, self.materials, self.warn_once, self.size, limit, spent)
+        self.resources.glsl_compat = self.glsl_compat
         from ..resources.buffers import GPUData
 
         self.gpu = GPUData(self)  # buffers, image textures, uniform blocks, compute, barriers

@@ -12,7 +12,7 @@ from ...geometry import (Mesh, axis, box, grid, load_model, luminance, sphere, s
                         unitize_meshes)
 from ...geometry.adjacency import with_adjacency
 from ...project import model as m
-from . import shaders as glsl
+from . import glslcompat, shaders as glsl
 from .glslpp import check_expansion
 from .formats import colour_format
 from . import textures
@@ -89,6 +89,7 @@ class Resources:
         self.mipmapped: set[int] = set()  # ids of the textures made with a mip chain (valueof TEXTURE LEVELS)
         self._quad: SceneItem | None = None
         self.gpu_buffer: Callable | None = None  # GPUData.buffer: the library buffers <buffers> geometry reads
+        self.glsl_compat = False  # --glsl-compat: glslcompat's rewrites before compiling
 
     # ---------------------------------------------------------------- programs
     def program(self, shader_name: str, origin: Location | None, compute: bool = False):
@@ -108,6 +109,9 @@ class Resources:
             if stage in sdef.stages:
                 raise ShaderError(f"shader '{shader_name}' has a {stage} stage, which nauscat cannot run", sdef.loc)
         sources = {stage: glsl.expand(paths, sdef.loc, self.project.access) for stage, paths in sdef.stages.items()}
+        if self.glsl_compat:  # opt-in rewrites for NVIDIA-permissive shaders, each a located warning
+            for note in glslcompat.apply(sources, glslcompat.driver_glsl(self.ctx.info)):
+                self.warn(f"shader '{shader_name}': {note.message}", note.location)
         for stage, src in sources.items():
             for note in src.notes:
                 self.warn(note.message, note.location)
