@@ -355,10 +355,12 @@ COMMANDS = {"stability": cmd_stability, "bench": cmd_bench, "reference": cmd_ref
             "capture": cmd_capture, "diff": cmd_diff}
 
 
-def _export(args) -> int:
-    from .nau3d import cmd_export
+def cmd_export(args) -> int:
+    from .nau3d import export
 
-    return cmd_export(args)
+    if os.path.exists(args.output) and not os.path.isdir(args.output):
+        raise NauscatError(f"-o {args.output} exists and is not a folder")
+    return export(_load(args.project, args), args)
 
 
-COMMANDS["export"] = _export
+COMMANDS["export"] = cmd_export

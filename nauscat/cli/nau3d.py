@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 
-from . import EXIT_OK, print_diagnostics, say
+from .messages import EXIT_OK, print_diagnostics, say
 
 
 def nau3d_listing(project) -> int:
@@ -20,14 +20,10 @@ def nau3d_listing(project) -> int:
     return len(found)
 
 
-def cmd_export(args) -> int:
-    from ..errors import NauscatError
+def export(project, args) -> int:
+    """`export --nau3d`: `project` as the command line loaded it."""
     from ..nau3d.export import export_nau3d
-    from .commands import _load
 
-    if os.path.exists(args.output) and not os.path.isdir(args.output):
-        raise NauscatError(f"-o {args.output} exists and is not a folder")
-    project = _load(args.project, args)
     print_diagnostics(project.diagnostics)
     target, notes = export_nau3d(project, args.output, size=args.size, defines=dict(args.define),
                                  pipeline=args.pipeline)
