@@ -22,6 +22,7 @@ nav:
   - The physical truth: physics-truth.md
   - Bench, budget and stability: studies.md
   - Nau3D's format and projects: corpus.md
+  - nauscat's projects in Nau3D: nau3d-export.md
   - Threat model: threat-model.md
   - Command line: cli.md
   - Python API: api.md

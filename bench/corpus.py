@@ -40,13 +40,14 @@ SIZE = 96
 TIMEOUT = 60
 
 CHILD = r"""
-import json, pathlib, sys, tempfile, numpy as np, nauscat
+import json, os, pathlib, sys, tempfile, numpy as np, nauscat
 from nauscat.errors import NauscatError
 MAX_FRAMES = 30
 path, lenient, size, models = sys.argv[1], sys.argv[2] == "1", int(sys.argv[3]), sys.argv[4]
+compat = os.environ.get("NAUSCAT_GLSL_COMPAT") == "1"  # bench/glsl_compat.py: the --glsl-compat rewrites
 try:
     project = nauscat.load(path, lenient=lenient, allow_outside=[models])
-    with nauscat.Runtime(project, size=(size, size), allow_scripts=True) as rt, \
+    with nauscat.Runtime(project, size=(size, size), allow_scripts=True, glsl_compat=compat) as rt, \
             tempfile.TemporaryDirectory() as saved:
         rt.save_folder = saved  # what scripts write (io.open, saveTexture) never lands in the corpus
         rt.render(2)
