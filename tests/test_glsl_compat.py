@@ -9,7 +9,7 @@ import pytest
 import nauscat
 from nauscat.errors import ShaderError
 from nauscat.render.resources import glslcompat
-from nauscat.render.resources.shaders import Source
+from nauscat.render.resources.shaders import expand
 
 PROJECT = """
 <?xml version="1.0" ?>
@@ -110,15 +110,17 @@ def test_version_460_lowered_only_when_no_460_feature_is_used(write_files, runti
         _pixel(runtime_factory, project, compat=True)
 
 
-def test_rewrites_keep_every_line_where_it_was():
-    text = "#version 330\n#line 1 0\n\nuniform vec3 a;\nconst float w[1] = {1.0};\nvoid main() { vec3 b = a; }\n"
-    src = Source(text, ["x.frag"], [text.splitlines()])
-    other = Source("#version 330\n#line 1 0\n\nuniform vec4 a;\n", ["y.frag"], [[]])
+def test_rewrites_keep_every_line_where_it_was(tmp_path):
+    (tmp_path / "x.frag").write_text("#version 330\nuniform vec3 a;\nconst float w[1] = {1.0};\n"
+                                     "void main() { vec3 b = a; }\n")
+    (tmp_path / "y.frag").write_text("#version 330\nuniform vec4 a;\n")
+    src, other = expand([str(tmp_path / "x.frag")]), expand([str(tmp_path / "y.frag")])
     notes = glslcompat.apply({"vs": src, "ps": other}, highest=450)
-    assert [str(n.location) for n in notes] == ["x.frag:3:18", "x.frag:2:9"]
+    assert [str(n.location).rsplit("/", 1)[-1] for n in notes] == ["x.frag:3:18", "x.frag:2:9"]
     assert "vec3 b = a.xyz;" in src.text and "uniform vec4 a;" in src.text
-    line_of = {line: src.origin_of(i + 1) for i, line in enumerate(src.text.split("\n"))}
-    assert line_of["void main() { vec3 b = a.xyz; }"] == ("x.frag", 4)
+    lines = src.text.split("\n")
+    assert lines[1] == glslcompat.PACK
+    assert src.origin_of(lines.index("void main() { vec3 b = a.xyz; }") + 1)[1] == 4
 
 
 def test_driver_glsl_version():

@@ -355,12 +355,13 @@ COMMANDS = {"stability": cmd_stability, "bench": cmd_bench, "reference": cmd_ref
             "capture": cmd_capture, "diff": cmd_diff}
 
 
-def cmd_export(args) -> int:
+def cmd_export(args, options) -> int:
     from .nau3d import export
 
     if os.path.exists(args.output) and not os.path.isdir(args.output):
         raise NauscatError(f"-o {args.output} exists and is not a folder")
-    return export(_load(args.project, args), args)
+    target = target_of(args)
+    return export(target.load(options), args, target.pipeline)
 
 
 COMMANDS["export"] = cmd_export

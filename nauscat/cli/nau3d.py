@@ -20,14 +20,14 @@ def nau3d_listing(project) -> int:
     return len(found)
 
 
-def export(project, args) -> int:
+def export(project, args, pipeline: str | None) -> int:
     """`export --nau3d`: `project` as the command line loaded it."""
     from ..nau3d.export import export_nau3d
 
     print_diagnostics(project.diagnostics)
     target, notes = export_nau3d(project, args.output, size=args.size, defines=dict(args.define),
-                                 pipeline=args.pipeline)
+                                 pipeline=pipeline)
     print_diagnostics(notes)
-    say(f"wrote {target}: a plain Nau3D project (pipeline '{args.pipeline or project.active_pipeline}', "
+    say(f"wrote {target}: a plain Nau3D project (pipeline '{pipeline or project.active_pipeline}', "
         f"{(args.size or (project.width, project.height))[0]}x{(args.size or (project.width, project.height))[1]})")
     return EXIT_OK

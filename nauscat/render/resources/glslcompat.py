@@ -12,7 +12,8 @@ Three rewrites, on a program's expanded stage sources (`shaders.Source`), before
 3. `#version 460` on a driver whose GLSL stops below 4.60, when the stage uses none of 4.60's additions
    (gl_BaseVertex, gl_BaseInstance, gl_DrawID, the shader group votes, the atomic counter operations,
    SPIR-V): the driver's own highest version instead.
-Every rewrite keeps the line numbering, so compiler messages still point at the user's lines."""
+Every rewrite keeps the line numbering (the one added line has its entry in the stage's line table),
+so compiler messages still point at the user's lines."""
 from __future__ import annotations
 
 import re
@@ -59,8 +60,12 @@ def enable_420pack(src: Source) -> Diagnostic | None:
     if init is None:
         return None
     loc = _where(src, init.start())
-    # the line after #version is the first #line marker: an inserted line shifts no numbering
+    # one line after #version: the compiler's own numbering restarts at the #line marker that follows,
+    # nauscat's line table gets the #version line's entry for it
     src.text = src.text[:version.end()] + src.text[version.end():].replace("\n", f"\n{PACK}\n", 1)
+    if src.table:
+        line = src.text.count("\n", 0, version.start()) + 1
+        src.table.insert(line, src.table[line - 1])
     return _note(f"a C-style initialiser needs GL_ARB_shading_language_420pack in a #version {version.group(1)} "
                  f"shader (NVIDIA's compiler accepts it without): enabled it ('{PACK}' after #version)", loc)
 
