@@ -46,6 +46,8 @@
 			<constant name="J_HEIGHT" value="256" sweep="64 256 1024" sweepGroup="density" />  <!-- J_R x J_MU -->
 			<constant name="DENSITY_DIRECTIONS" value="16" sweep="8 16 32" sweepGroup="density directions" />  <!-- theta rows of the scattering density's sphere (half above the horizon) -->
 			<constant name="DENSITY_AZIMUTHS" value="8" sweep="4 8 16" sweepGroup="density directions" />  <!-- its phi columns -->
+			<constant name="DENSITY_DIRECTIONS_HIGH" value="16" sweep="8 16" sweepGroup="density directions high" />  <!-- the same for the densities of orders 3 and up (from the smoother light of orders 2 and up) -->
+			<constant name="DENSITY_AZIMUTHS_HIGH" value="4" sweep="4 8" sweepGroup="density directions high" />
 			<constant name="IRRADIANCE_DIRECTIONS" value="8" sweep="4 8 16" />  <!-- theta rows of the irradiance's hemisphere (x 4 in phi) -->
 			<constant name="SCATTERING_ORDERS" value="6" sweep="1 2 4 6" sweepGroup="orders" />  <!-- 1: single scattering only; at most 8 (the passes there are) -->
 			<constant name="SLICE_NU" value="32" sweep="16 32 64" />  <!-- the sky-view slice, every frame inside the atmosphere: nu columns (slice.glsl) -->
@@ -84,6 +86,8 @@
 			<attribute type="RENDERER" name="densitySize" data="VEC4" x="J_R" y="J_MU" z="J_MU_S" w="J_NU" />
 			<attribute type="RENDERER" name="densityDirections" data="INT" value="DENSITY_DIRECTIONS" />
 			<attribute type="RENDERER" name="densityAzimuths" data="INT" value="DENSITY_AZIMUTHS" />
+			<attribute type="RENDERER" name="densityDirectionsHigh" data="INT" value="DENSITY_DIRECTIONS_HIGH" />
+			<attribute type="RENDERER" name="densityAzimuthsHigh" data="INT" value="DENSITY_AZIMUTHS_HIGH" />
 			<attribute type="RENDERER" name="irradianceDirections" data="INT" value="IRRADIANCE_DIRECTIONS" />
 			<attribute type="RENDERER" name="scatteringOrders" data="INT" value="SCATTERING_ORDERS" />
 			<attribute type="RENDERER" name="sliceSize" data="VEC2" x="SLICE_NU" y="SLICE_MU" />
