@@ -399,9 +399,9 @@ def test_arrays_of_textures_bind_consecutive_units(write_files, runtime_factory)
     root = quad_project(write_files, mlib, (2, 2), {"arrays.frag": ARRAYS_FS})
     project = nauscat.load(str(root / "p.xml"))
     lib = project.libraries["L"]
-    assert sorted(lib.textures) == ["T_0", "T_1"] and lib.arrays_of_textures["T"].textures == ["L::T_0", "L::T_1"]
+    assert sorted(lib.textures) == ["T_0", "T_1"] and lib.arrays_of_textures["T"].textures == ("L::T_0", "L::T_1")
     mat = lib.materials["show"]
-    assert [(t.unit, t.texture) for t in mat.textures] == [(3, "L::T_0"), (4, "L::T_1")] and mat.arrays == [(3, 2)]
+    assert [(t.unit, t.texture) for t in mat.textures] == [(3, "L::T_0"), (4, "L::T_1")] and mat.arrays == ((3, 2),)
     rt = runtime_factory(project)
     out = rt.render().read()
     np.testing.assert_array_equal(out[0, 0], (8, 8, 3, 255))

@@ -451,7 +451,7 @@ def test_pipelines_default_and_mode_attributes_are_accepted(tmp_path, attrs):
     text = project_xml(pipelines_attrs=attrs, more_passes=more)
     assert [p.name for p in load_ok(tmp_path, text, lenient=True).pipelines] == ["main", "b"]
     project = load_ok(tmp_path, text)
-    assert project.diagnostics == []
+    assert project.diagnostics == ()
     assert project.active_pipeline == ("b" if 'default="b"' in attrs else "main")
 
 
@@ -532,7 +532,7 @@ def test_lenient_demotes_unknown_tags_and_missing_files(tmp_path):
         assert by_msg[e.message] == e.location.line_col
     # what could be read was read
     assert "L" in project.libraries and project.shader("L::s") is not None
-    assert project.scenes["S"].files == []
+    assert project.scenes["S"].files == ()
 
 
 def test_lenient_still_refuses_unsupported_pass_classes(tmp_path):
@@ -562,7 +562,7 @@ def test_user_attributes_usable_in_valueof_and_as_child_tags(tmp_path):
     lib = valueof_lib('<valueof uniform="inner" type="RENDERER" context="CURRENT" component="fInner"/>\n'
                       '    <valueof uniform="dist" type="CAMERA" context="Cam" component="DIST"/>')
     project = load_ok(tmp_path, project_xml(assets=assets, camera=cams, libs=LIBS), {"lib.mlib": lib})
-    assert project.diagnostics == []
+    assert project.diagnostics == ()
     values = {v.uniform: v for v in project.material("L::m").values}
     assert values["inner"].dtype == "FLOAT" and values["inner"].type == "RENDERER"
     assert values["inner"].component == "fInner" and values["inner"].context == "CURRENT"
@@ -706,10 +706,10 @@ def test_windows_backslashes_resolve(tmp_path):
     lib = mlib_xml('<shaders>\n <shader name="s" vs="..\\glsl\\a.vert" ps="..\\glsl\\a.frag"/>\n</shaders>')
     files = {"libs/sub/lib.mlib": lib, "libs/glsl/a.vert": VS, "libs/glsl/a.frag": FS, "models/tri.obj": OBJ}
     project = load_ok(tmp_path, project_xml(libs=libs, scene='<file name="models\\tri.obj"/>'), files)
-    assert project.diagnostics == []
+    assert project.diagnostics == ()
     assert project.libraries["L"].path == str(tmp_path / "libs" / "sub" / "lib.mlib")
-    assert project.shader("L::s").stages == {"vs": [str(tmp_path / "libs" / "glsl" / "a.vert")],
-                                             "ps": [str(tmp_path / "libs" / "glsl" / "a.frag")]}
+    assert project.shader("L::s").stages == {"vs": (str(tmp_path / "libs" / "glsl" / "a.vert"),),
+                                             "ps": (str(tmp_path / "libs" / "glsl" / "a.frag"),)}
     assert [f.path for f in project.scenes["S"].files] == [str(tmp_path / "models" / "tri.obj")]
 
 
@@ -727,7 +727,7 @@ def test_case_insensitive_file_name_fallback(tmp_path):
     assert [d.message.split(" (names")[0] for d in project.diagnostics] == found_as
     assert all("Nau3D stops loading" in d.message and d.severity == "warning" for d in project.diagnostics)
     assert project.libraries["L"].path == str(tmp_path / "Libs" / "Lib.MLIB")
-    assert project.shader("L::s").stages["vs"] == [str(tmp_path / "Libs" / "shaders" / "a.vert")]
+    assert project.shader("L::s").stages["vs"] == (str(tmp_path / "Libs" / "shaders" / "a.vert"),)
 
 
 def test_paths_in_a_library_are_relative_to_the_library(tmp_path):
@@ -763,7 +763,7 @@ def _two_library_project(tmp_path):
 
 def test_from_library_and_prequalified_names(tmp_path):
     project = _two_library_project(tmp_path)
-    assert project.diagnostics == []
+    assert project.diagnostics == ()
     assert project.material("L::own").shader == "O::s2"
     assert project.material("L::own").state == "L::st"  # a bare name is the material's own library
     assert project.material("L::qualified").shader == "O::s2"
@@ -787,7 +787,7 @@ def test_materials_start_as_copies_of_nau_default(tmp_path):
     # naming its own shader replaces the inherited program and its values
     own = project.material("L::own")
     assert [(v.uniform, v.type, v.component, v.dtype) for v in own.values] == [("fov", "CAMERA", "FOV", "FLOAT")]
-    assert project.material("L::qualified").values == []
+    assert project.material("L::qualified").values == ()
 
 
 def test_undefined_shader_in_other_library(tmp_path):

@@ -410,8 +410,10 @@ def _physical(write_files, extra=OZONE_ATTRS):
 
 def _editable(project):
     """A loaded project is read-only; these tests vary its RENDERER attributes on a writable copy."""
-    project.user_values["RENDERER"] = dict(project.user_values["RENDERER"])
-    return project
+    import dataclasses
+
+    user_values = {**project.user_values, "RENDERER": dict(project.user_values["RENDERER"])}
+    return dataclasses.replace(project, user_values=user_values)
 
 
 def test_physical_attributes_build_the_atmosphere(write_files):

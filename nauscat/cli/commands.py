@@ -56,7 +56,7 @@ def cmd_validate(args, options) -> int:
 
     project = target_of(args).load(options)
     graph = [d for pl in project.pipelines for d in make_plan(project, pl.name).diagnostics]
-    _print_diagnostics(project.diagnostics + graph)
+    _print_diagnostics([*project.diagnostics, *graph])
     note = _scripts_note(project)
     if note:
         say(note)
@@ -145,7 +145,7 @@ def cmd_render(args, options) -> int:
             # with --target is written as it is, alpha included
             write_png(output_parent(args.output), to_display(image, depth=bool(keep) and keep[0].endswith("Depth"),
                                               keep_alpha=bool(keep) or args.alpha))
-        _print_diagnostics(project.diagnostics + runtime.diagnostics)
+        _print_diagnostics([*project.diagnostics, *runtime.diagnostics])
         renderer = runtime.ctx.info["GL_RENDERER"]
         if args.output:
             h, w = image.shape[:2]

@@ -19,7 +19,7 @@ DIM_ATTRS = ("DIM_X", "DIM_Y", "DIM_Z")  # the pass attributes holding the group
 
 
 @dataclass
-class ComputeData:
+class ComputeData(m.Model):
     """A compute pass's own fields (`Pass.data`)."""
 
     material: str | None = None  # qualified: the material whose compute shader runs

@@ -17,7 +17,7 @@ QUAD_MATERIAL = f"{m.DEFAULT_LIB}::__Quad"
 
 
 @dataclass
-class QuadData:
+class QuadData(m.Model):
     """A quad pass's own fields (`Pass.data`)."""
 
     texture: str | None = None  # the texture the full-screen quad shows

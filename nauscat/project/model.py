@@ -3,33 +3,24 @@
 Objects with Nau3D attributes keep them in `values` (name -> parsed value), keyed exactly as the
 registry names them, plus `explicit`: the attributes the file set, in document order.
 
-A loaded project is immutable in use: the loader's last step makes every `values` mapping read-only
-(`freeze`), and the runtime works on its own copies (cameras, lights, pass attributes, materials)."""
+A loaded project is immutable in use: the loader's last step freezes it all the way down (`freeze`:
+tuples, read-only maps, no field assignable; project/base.py), and the runtime works on its own
+copies (cameras, lights, pass attributes, materials). The material libraries' classes are in
+library.py."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any
 
 from ..errors import Diagnostic, Location
 from ..files import Access
+from . import base
+from .base import Attributed, Model  # noqa: F401
+from .library import (Attachment, ArrayOfTextures, BufferBinding, BufferDef, ImageBinding,  # noqa: F401
+                      MaterialDef, MaterialLib, RenderTargetDef, ShaderDef, StateDef, TextureBinding, TextureDef,
+                      ValueOf, attachment_owner, library_item)
 
 DEFAULT_LIB = "__nau_material_lib"
-
-
-@dataclass
-class Attributed:
-    name: str
-    type_name: str
-    values: dict[str, Any]
-    loc: Location | None = None
-    explicit: list[str] = field(default_factory=list)
-
-    def __getitem__(self, key: str) -> Any:
-        return self.values[key]
-
-    def get(self, key: str, default: Any = None) -> Any:
-        return self.values.get(key, default)
 
 
 class Camera(Attributed):
@@ -45,7 +36,7 @@ class Viewport(Attributed):
 
 
 @dataclass
-class GeometryDef:
+class GeometryDef(Model):
     """A built-in primitive in a scene: BOX, SQUARE, SPHERE, GRID or AXIS."""
 
     name: str
@@ -56,13 +47,13 @@ class GeometryDef:
 
 
 @dataclass
-class ModelFile:
+class ModelFile(Model):
     path: str
     loc: Location
 
 
 @dataclass
-class TerrainDef:
+class TerrainDef(Model):
     """`<terrain heightMap=>` in a scene: a grid of one vertex per height-map pixel, displaced by the
     image's luminance (nau/src/nau/geometry/terrain.cpp)."""
 
@@ -74,7 +65,7 @@ class TerrainDef:
 
 
 @dataclass
-class SceneBuffers:
+class SceneBuffers(Model):
     """`<buffers name= primitive= [material=]>` in a scene: geometry drawn from library buffers
     (nau3d-format.md §4.2). Each vertex attribute is a buffer of vec4 floats, one per vertex (Nau3D's
     VertexData layout); `index`, if given, a buffer of uint32 indices."""
@@ -99,160 +90,7 @@ class Scene(Attributed):
 
 
 @dataclass
-class ValueOf:
-    uniform: str
-    type: str
-    context: str  # "CURRENT" or an object name
-    component: str
-    id: int | None
-    block: str | None
-    dtype: str  # the component's data type, from the registry
-    loc: Location
-
-
-@dataclass
-class ShaderDef:
-    name: str  # qualified Lib::name
-    stages: dict[str, list[str]]  # 'vs' | 'gs' | 'ps' | ... -> source files, in concatenation order
-    loc: Location
-
-
-@dataclass
-class TextureBinding:
-    unit: int
-    texture: str  # qualified texture name
-    sampler: dict[str, Any]
-    loc: Location
-
-
-@dataclass
-class ImageBinding:
-    """A texture bound to an image unit (`<imageTextures><imageTexture UNIT= texture=>`): the
-    IMAGE_TEXTURE attributes ACCESS, LEVEL, INTERNAL_FORMAT (None: the texture's own), CLEAR."""
-
-    unit: int
-    texture: str  # qualified texture name
-    values: dict[str, Any]
-    loc: Location
-
-
-@dataclass
-class BufferBinding:
-    """A buffer bound to an indexed binding point (`<buffers><buffer name=>` in a material or an
-    injection map): the BUFFER_BINDING attributes TYPE (SHADER_STORAGE, ATOMIC_COUNTER, UNIFORM)
-    and BINDING_POINT."""
-
-    buffer: str  # qualified buffer name
-    values: dict[str, Any]
-    loc: Location
-
-    @property
-    def point(self) -> int:
-        return int(self.values["BINDING_POINT"])
-
-    @property
-    def kind(self) -> str:
-        return self.values["TYPE"]
-
-
-@dataclass
-class MaterialDef:
-    name: str  # qualified
-    color: dict[str, Any]
-    shader: str | None  # qualified shader name
-    values: list[ValueOf]
-    textures: list[TextureBinding]
-    state: str | None  # qualified state name
-    loc: Location | None
-    library: str = ""
-    # <arraysOfTextures>: (first unit, texture count) of each array the material binds, in order (the
-    # id of an ARRAY_OF_TEXTURES_BINDING valueof); the textures themselves are in `textures`
-    arrays: list[tuple[int, int]] = field(default_factory=list)
-    images: list[ImageBinding] = field(default_factory=list)
-    buffers: list[BufferBinding] = field(default_factory=list)
-    # <arraysOfImageTexture>: (first image unit, count) of each array, in order (the id of an
-    # ARRAY_OF_IMAGE_TEXTURES valueof); the image bindings themselves are in `images`
-    image_arrays: list[tuple[int, int]] = field(default_factory=list)
-
-    def clone(self, name: str) -> "MaterialDef":
-        """A copy under another name, its colours writable (a runtime's or loader's own material)."""
-        return MaterialDef(name, dict(self.color), self.shader, list(self.values),
-                           list(self.textures), self.state, self.loc, self.library, list(self.arrays),
-                           list(self.images), list(self.buffers), list(self.image_arrays))
-
-
-@dataclass
-class StateDef(Attributed):
-    pass
-
-
-@dataclass
-class TextureDef(Attributed):
-    filename: str | None = None
-    mipmap: bool = False
-    faces: tuple[str, ...] = ()  # a <cubeMap>: its six files, +X -X +Y -Y +Z -Z
-    # the file is missing and the project says what then: "lenient" (a declared texture, --lenient) or
-    # "model" (named by a model's material, as map_Kd): a warning and a neutral 1x1 white texture
-    fallback: str | None = None
-    named_by: str | None = None  # the file that names it (a model's MTL), for messages
-
-
-@dataclass
-class ArrayOfTextures:
-    """`<arrayOfTextures name=T>` in a library: TEXTURE_COUNT empty textures `Lib::T_0`, `Lib::T_1`, ..."""
-
-    name: str  # qualified
-    textures: list[str]  # qualified names of its textures
-    loc: Location
-
-
-@dataclass
-class BufferDef(Attributed):
-    """A material library's `<buffer>`: BUFFER attributes (SIZE in bytes, DIM, CLEAR), the field
-    types of its `<structure>` (registry data-type names), the file of its initial content."""
-
-    fields: list[str] = field(default_factory=list)
-    filename: str | None = None
-
-    @property
-    def size(self) -> int:
-        return int(self.values["SIZE"])
-
-
-@dataclass
-class Attachment:
-    name: str  # qualified texture name the attachment becomes
-    internal_format: str
-    loc: Location
-
-
-@dataclass
-class RenderTargetDef(Attributed):
-    colors: list[Attachment] = field(default_factory=list)
-    depth: Attachment | None = None
-    follows_output: bool = False  # nauscat extension size="output": as large as the output
-
-    @property
-    def size(self) -> tuple[int, int]:
-        w, h = self.values["SIZE"]
-        return int(w), int(h)
-
-
-@dataclass
-class MaterialLib:
-    name: str
-    path: str
-    render_targets: dict[str, RenderTargetDef] = field(default_factory=dict)
-    textures: dict[str, TextureDef] = field(default_factory=dict)
-    states: dict[str, StateDef] = field(default_factory=dict)
-    shaders: dict[str, ShaderDef] = field(default_factory=dict)
-    materials: dict[str, MaterialDef] = field(default_factory=dict)
-    arrays_of_textures: dict[str, ArrayOfTextures] = field(default_factory=dict)
-    buffers: dict[str, BufferDef] = field(default_factory=dict)
-
-
-@dataclass
-class CameraCondition:
+class CameraCondition(Model):
     """nauscat extension: a map applies only while the pass camera is outside (distance from the
     origin >= radius) or inside the sphere of `radius` — O'Neil's space/atmosphere shader switch."""
 
@@ -266,7 +104,7 @@ class CameraCondition:
 
 
 @dataclass
-class MaterialMap:
+class MaterialMap(Model):
     from_material: str  # name, prefix* or *
     to_material: str  # qualified
     loc: Location
@@ -277,7 +115,7 @@ class MaterialMap:
 
 
 @dataclass
-class InjectionMap:
+class InjectionMap(Model):
     to_material: str  # pattern of object materials to change
     state: str | None
     shader_from: str | None  # qualified material whose program + values are copied
@@ -326,7 +164,7 @@ class Pass(Attributed):
 
 
 @dataclass
-class ProcessItem:
+class ProcessItem(Model):
     """One entry of a pass's `<preProcess>`/`<postProcess>`: a texture (CLEAR, CLEAR_LEVEL, MIPMAP)
     or a buffer (CLEAR), by qualified name."""
 
@@ -337,7 +175,7 @@ class ProcessItem:
 
 
 @dataclass
-class Pipeline:
+class Pipeline(Model):
     name: str
     passes: list[Pass]
     default_camera: str | None
@@ -347,7 +185,7 @@ class Pipeline:
 
 
 @dataclass
-class Script:
+class Script(Model):
     """A Python function where Nau3D called Lua: `<preScript file="x.py" script="fn"/>`."""
 
     kind: str  # "pre" | "test" | "post"
@@ -412,7 +250,7 @@ class Animation:
 
 
 @dataclass
-class Tunable:
+class Tunable(Model):
     """nauscat extension: a constant that declares the values worth trying (`sweep="1 2 5 10"`), for
     `--error-budget` and studies; constants with the same `sweepGroup` vary together, value by value."""
 
@@ -423,7 +261,7 @@ class Tunable:
 
 
 @dataclass
-class Project:
+class Project(Model):
     name: str
     path: str
     width: int
@@ -488,7 +326,7 @@ class Project:
     def attachments(self) -> list[str]:
         """Qualified names of every render-target attachment in every library."""
         return [a.name for lib in self.libraries.values() for rt in lib.render_targets.values()
-                for a in rt.colors + ([rt.depth] if rt.depth else [])]
+                for a in [*rt.colors, *([rt.depth] if rt.depth else [])]]
 
     def find_attachment(self, name: str) -> str | None:
         """The qualified attachment for a short or qualified name; None when there is none.
@@ -516,25 +354,6 @@ def project_scripts(project: "Project") -> list[Script]:
     return sorted(out, key=lambda s: (s.loc.path, s.loc.offset) if s.loc else ("", 0))
 
 
-def library_item(libraries: dict[str, MaterialLib], qname: str, kind: str):
-    """The item `Lib::name` of `kind` ("materials", "shaders", ...) in `libraries`, or None."""
-    lib, _, item = qname.partition("::")
-    library = libraries.get(lib)
-    return getattr(library, kind).get(item) if library else None
-
-
-def attachment_owner(libraries: dict[str, MaterialLib], texture_qname: str):
-    """(render target, attachment) whose attachment is the texture `Lib::name`, or None."""
-    lib = libraries.get(texture_qname.partition("::")[0])
-    if lib is None:
-        return None
-    for rt in lib.render_targets.values():
-        for att in rt.colors + ([rt.depth] if rt.depth else []):
-            if att.name == texture_qname:
-                return rt, att
-    return None
-
-
 def pass_viewport(p: Pass, cameras: dict[str, Camera]) -> str | None:
     """The viewport a pass draws into when it has no render target: its own, else its camera's.
     `cameras` is the project's table, or a runtime's copies of it."""
@@ -545,33 +364,6 @@ def pass_viewport(p: Pass, cameras: dict[str, Camera]) -> str | None:
 
 
 def freeze(project: Project) -> None:
-    """Make every attribute mapping of a loaded project read-only: rendering, scripts and the window
-    change only the runtime's copies (a write into the model raises TypeError)."""
-    objects: list[Attributed] = [*project.scenes.values(), *project.viewports.values(), *project.cameras.values(),
-                                 *project.lights.values()]
-    for pl in project.pipelines:
-        objects += pl.passes
-        for p in pl.passes:
-            for item in (*p.pre_process, *p.post_process):
-                item.values = MappingProxyType(dict(item.values))
-            for inj in p.injection_maps:
-                for binding in (*inj.images, *inj.buffers):
-                    binding.values = MappingProxyType(dict(binding.values))
-    for lib in project.libraries.values():
-        objects += [*lib.render_targets.values(), *lib.textures.values(), *lib.states.values(),
-                    *lib.buffers.values()]
-        for mat in lib.materials.values():
-            mat.color = MappingProxyType(dict(mat.color))
-            for tb in mat.textures:
-                tb.sampler = MappingProxyType(dict(tb.sampler))
-            for binding in (*mat.images, *mat.buffers):
-                binding.values = MappingProxyType(dict(binding.values))
-    for obj in objects:
-        obj.values = MappingProxyType(dict(obj.values))
-    for scene in project.scenes.values():
-        for g in scene.geometries:
-            g.values = MappingProxyType(dict(g.values))
-        for t in scene.terrains:
-            t.values = MappingProxyType(dict(t.values))
-    for name, values in list(project.user_values.items()):
-        project.user_values[name] = MappingProxyType(dict(values))
+    """Make a loaded project read-only, all the way down (project/frozen.py): rendering, scripts and
+    the window change only the runtime's copies (a write into the model raises an error)."""
+    base.freeze(project)

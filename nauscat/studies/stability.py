@@ -152,6 +152,21 @@ def defines_for(p: Point, single: bool = False, constants: dict | None = None) -
     return out
 
 
+def one_side(project, pipeline: str, side: str):
+    """A copy of the (read-only) project whose `pipeline` draws with `side`'s maps ("inside" or
+    "outside") whatever the camera: the maps of the other side dropped, the conditions of the rest."""
+    import dataclasses
+
+    def unconditional(pass_):
+        maps = tuple(dataclasses.replace(mp, condition=None) for mp in pass_.material_maps
+                     if mp.condition is None or mp.condition.side == side)
+        return dataclasses.replace(pass_, material_maps=maps)
+
+    pipelines = tuple(dataclasses.replace(pl, passes=tuple(unconditional(ps) for ps in pl.passes))
+                      if pl.name == pipeline else pl for pl in project.pipelines)
+    return dataclasses.replace(project, pipelines=pipelines)
+
+
 class Renderer:
     """A worker's runtimes, one per port and defines, on the worker's GL context: the points of one
     atmosphere share one runtime (its LUTs are computed once; they run again only when the sun moves,
@@ -184,10 +199,7 @@ class Renderer:
         if entry is None:
             project = self.options.load(port_path(p), defines, only_defined=True)
             if force:
-                for pass_ in project.get_pipeline(VIEW).passes:
-                    pass_.material_maps = [type(mp)(mp.from_material, mp.to_material, mp.loc, None)
-                                           for mp in pass_.material_maps
-                                           if mp.condition is None or mp.condition.side == force]
+                project = one_side(project, VIEW, force)
             rt = Runtime(project, size=p.size, pipeline=VIEW, ctx=worker_context(),
                          allow_scripts=self.options.allow_scripts)
             lit = any(q.camera or q.lights for q in project.get_pipeline(VIEW).passes if q.mode == "RUN_ONCE")

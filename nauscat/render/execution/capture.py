@@ -44,11 +44,11 @@ def capture(project: m.Project, size=None, frames: int = 1, pipeline: str | None
             "project_sha256": file_hash(project.path),
             # every file the render read: the project, its libraries, shaders and includes, images, models
             "files_sha256": {os.path.relpath(f, os.path.dirname(project.path)): file_hash(f)
-                             for f in dict.fromkeys(project.files + rt.resources.files_read) if os.path.isfile(f)},
+                             for f in dict.fromkeys([*project.files, *rt.resources.files_read]) if os.path.isfile(f)},
             "pipeline": rt.plan.pipeline.name, "size": list(rt.size), "frames": frames,
             "gl_renderer": rt.ctx.info["GL_RENDERER"], "gl_version": rt.ctx.info["GL_VERSION"],
             "lp_num_threads": os.environ.get("LP_NUM_THREADS"), "seconds_total": total,
-            "diagnostics": [str(d) for d in project.diagnostics + rt.diagnostics],
+            "diagnostics": [str(d) for d in [*project.diagnostics, *rt.diagnostics]],
             "tolerances": pass_tolerances(rt.plan.pipeline),
         }
         return Capture(passes, info)
