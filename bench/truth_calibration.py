@@ -1,6 +1,6 @@
 """Are the reference's error bars calibrated? Random rays against the independent Monte Carlo.
 
-Draws rays from a fixed seed (`draw`): both atmospheres (Atmosphere.earth(), Atmosphere.oneil());
+Draws rays from a fixed seed (`draw`): both atmospheres (`atmospheres`);
 observers from the ground to space; the sun from +90° to −8° above the observer's horizon; classes
 sky, ground (of which "twilight ground": the ground point's sun between −10° and +3°), aureole
 (within 3° of the sun), limb (from space, tangent points inside the atmosphere). Each ray's
@@ -11,7 +11,8 @@ checks the reference against the same answers without re-tracing them. Then the 
 combined σ (σ² = σ_MC² + (uncertainty/2)²: the reference's bar is read as a 2σ bound), the median
 |difference|, per class and in all.
 
-    python3 bench/truth_calibration.py [--rays 200] [--paths 40000] [--seed 2024] [--mc-only] [--resume]
+    python3 bench/truth_calibration.py [--rays 200] [--paths 8000] [--seed 2024] [--mc-only] [--resume]
+        [--shard i/n]   (shards trace in parallel; a final --resume run merges them and scores)
 """
 from __future__ import annotations
 
@@ -35,7 +36,9 @@ CLASSES = ("sky", "ground", "aureole", "limb")
 
 
 def atmospheres():
-    return {"earth": Atmosphere.earth(), "oneil": Atmosphere.oneil()}
+    """Bruneton's Earth (ground albedo 0.1) and O'Neil's preset with a grey ground of albedo 0.3 (its
+    default ground is black, which would leave the ground rays untested there)."""
+    return {"earth": Atmosphere.earth(), "oneil": Atmosphere.oneil(ground_albedo=0.3)}
 
 
 def _frame(up):
@@ -114,16 +117,30 @@ def ray_class(a, ray) -> str:
     return "twilight ground" if math.degrees(math.asin(np.clip(mu_s, -1, 1))) < 3.0 else "ground"
 
 
-def run_mc(rays, paths, seed, resume):
+def _key(ray):
+    return json.dumps([ray["origin"], ray["direction"], ray["sun"], ray["atmosphere"]])
+
+
+def known(paths=0, files=()) -> dict:
+    """Monte Carlo answers already traced (calibration.json and shard files), by ray."""
     old = {}
-    if resume and DATA.exists():
-        old = {json.dumps([r["origin"], r["direction"], r["sun"], r["atmosphere"]]): r
-               for r in json.loads(DATA.read_text())["rays"] if "mc" in r}
+    for path in [DATA, *files]:
+        if Path(path).exists():
+            for r in json.loads(Path(path).read_text())["rays"]:
+                if "mc" in r and r.get("paths", 0) >= paths:
+                    old[_key(r)] = r
+    return old
+
+
+def run_mc(rays, paths, seed, resume, shard=(0, 1)):
+    old = known(paths, sorted(OUT.glob("calibration-shard*.json"))) if resume else {}
     atms = atmospheres()
+    out = DATA if shard == (0, 1) else OUT / f"calibration-shard{shard[0]}.json"
     for i, ray in enumerate(rays):
-        key = json.dumps([ray["origin"], ray["direction"], ray["sun"], ray["atmosphere"]])
-        if key in old and old[key].get("paths", 0) >= paths:
-            ray.update({k: old[key][k] for k in ("mc", "mc_stderr", "paths", "mc_seconds")})
+        if _key(ray) in old:
+            ray.update({k: old[_key(ray)][k] for k in ("mc", "mc_stderr", "paths", "mc_seconds")})
+            continue
+        if i % shard[1] != shard[0]:
             continue
         t0 = time.perf_counter()
         mean, err = montecarlo.radiance(atms[ray["atmosphere"]], ray["origin"], ray["direction"], ray["sun"],
@@ -131,26 +148,117 @@ def run_mc(rays, paths, seed, resume):
         ray.update(mc=mean.tolist(), mc_stderr=err.tolist(), paths=paths, mc_seconds=time.perf_counter() - t0)
         print(f"{i:4d} {ray['atmosphere']:6s} {ray['kind']:8s} σ/mean {np.round(err / np.maximum(mean, 1e-300) * 100, 2)} %"
               f" {ray['mc_seconds']:.1f} s", flush=True)
-        if i % 10 == 9:
-            save(rays, paths, seed)
-    save(rays, paths, seed)
+        save(rays, paths, seed, out)
+    save(rays, paths, seed, out)
 
 
-def save(rays, paths, seed):
+def save(rays, paths, seed, path=DATA):
     OUT.mkdir(parents=True, exist_ok=True)
-    DATA.write_text(json.dumps(dict(seed=seed, paths=paths, rays=rays), indent=0))
+    Path(path).write_text(json.dumps(dict(seed=seed, paths=paths, rays=rays), indent=0))
+
+
+def reference_pass(rays):
+    """The reference (orders=None, default grid, the fields cached) for every ray: adds
+    'reference' and 'uncertainty'; returns the seconds (fields, rays)."""
+    from nauscat.physics import truth
+    from nauscat.studies.reference import cached_fields
+
+    atms = atmospheres()
+    t0 = time.perf_counter()
+    pres = {name: cached_fields(atm) for name, atm in atms.items()}
+    t1 = time.perf_counter()
+    for ray in rays:
+        out = truth.radiance(atms[ray["atmosphere"]], ray["origin"], [ray["direction"]], ray["sun"],
+                             precomputed=pres[ray["atmosphere"]])
+        ray.update(reference=out.radiance[0].tolist(), uncertainty=out.uncertainty[0].tolist())
+    return t1 - t0, time.perf_counter() - t1
+
+
+UNRESOLVED = 0.2  # a Monte Carlo channel with σ above this share of its mean (or zero) resolves nothing
+
+
+def scores(rays, dark=1e-4):
+    """Per ray and channel: z, the difference in combined σ (σ² = σ_MC² + (uncertainty/2)²); the
+    relative difference; `bright`, channels above `dark` of the brightest ray's Monte Carlo; and
+    `resolved`, channels the Monte Carlo resolves (σ_MC > 0 and below UNRESOLVED of its mean: in
+    deep twilight a few paths carry all the light, the sample's σ is then no estimate of the error,
+    and a channel whose every path gave 0 has σ = 0)."""
+    ref = np.array([r["reference"] for r in rays])
+    unc = np.array([r["uncertainty"] for r in rays])
+    mc = np.array([r["mc"] for r in rays])
+    err = np.array([r["mc_stderr"] for r in rays])
+    sigma = np.sqrt(err**2 + (unc / 2) ** 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = np.where(sigma > 0, np.abs(ref - mc) / sigma, np.where(np.abs(ref - mc) > 0, np.inf, 0.0))
+        rel = np.abs(ref - mc) / mc
+    bright = mc > dark * mc.max(axis=0)
+    resolved = (mc > 0) & (err > 0) & (err < UNRESOLVED * mc)
+    return z, rel, bright, resolved
+
+
+def summary(rays, classes):
+    """Coverage per class over the channels the Monte Carlo resolves: {class: dict(n, channels,
+    unresolved, within2, beyond5, median_rel, max_rel, max_rel_outside_bar)}."""
+    z, rel, bright, resolved = scores(rays)
+    ref = np.array([r["reference"] for r in rays])
+    unc = np.array([r["uncertainty"] for r in rays])
+    mc = np.array([r["mc"] for r in rays])
+    rows = {}
+    for name in ["all"] + sorted(set(classes)):
+        sel = np.array([name == "all" or c == name for c in classes])
+        ok = resolved[sel]
+        zz, rr, bb = z[sel][ok], rel[sel][ok], bright[sel][ok]
+        out_of_bar = (np.abs(ref - mc) > unc)[sel][ok] & bb
+        rows[name] = dict(n=int(sel.sum()), channels=int(ok.sum()), unresolved=int((~ok).sum()),
+                          within2=float((zz <= 2).mean()), beyond5=int((zz > 5).sum()),
+                          median_rel=float(np.median(rr[bb])) if bb.any() else 0.0,
+                          max_rel=float(rr[bb].max()) if bb.any() else 0.0,
+                          max_rel_outside_bar=float(rr[out_of_bar].max()) if out_of_bar.any() else 0.0,
+                          median_mc_rel=float(np.median((np.array([r["mc_stderr"] for r in rays]) / np.maximum(mc, 1e-300))[sel][ok])))
+    return rows
+
+
+def write_summary(rays, seconds, path=OUT / "calibration.md"):
+    atms = atmospheres()
+    classes = [ray_class(atms[r["atmosphere"]], r) for r in rays]
+    rows = summary(rays, classes)
+    paths = sorted({r["paths"] for r in rays})
+    lines = ["# Calibration of the reference's error bars against the Monte Carlo", "",
+             f"Written by `bench/truth_calibration.py`: {len(rays)} rays drawn from seed {json.loads(DATA.read_text())['seed']}"
+             f" (rays and answers in calibration.json), Monte Carlo {paths[0]}–{paths[-1]} paths per channel, "
+             "the reference radiance(orders=None) on the default grid. z = |reference − MC| / σ with "
+             "σ² = σ_MC² + (uncertainty/2)² (the bar read as 2σ); relative numbers over channels brighter than "
+             f"1e-4 of the brightest ray. Fields {seconds[0]:.0f} s, rays {seconds[1]:.0f} s on the shared 2-core machine.", "",
+             f"Channels the Monte Carlo does not resolve (σ_MC = 0 or > {100 * UNRESOLVED:.0f} % of its mean: deep "
+             "twilight, where a few paths carry the light) are counted apart and left out of the statistics.", "",
+             "| class | rays | channels scored | unresolved | ≤ 2σ | > 5σ | median rel. diff. | median MC σ | largest | "
+             "largest outside its bar |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, r in rows.items():
+        lines.append(f"| {name} | {r['n']} | {r['channels']} | {r['unresolved']} | {100 * r['within2']:.1f} % | "
+                     f"{r['beyond5']} | {100 * r['median_rel']:.2f} % | {100 * r['median_mc_rel']:.2f} % | "
+                     f"{100 * r['max_rel']:.2f} % | {100 * r['max_rel_outside_bar']:.2f} % |")
+    path.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return rows
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rays", type=int, default=200)
-    ap.add_argument("--paths", type=int, default=40000)
+    ap.add_argument("--paths", type=int, default=8000)
     ap.add_argument("--seed", type=int, default=2024)
     ap.add_argument("--mc-only", action="store_true")
-    ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--resume", action="store_true", help="reuse the answers already traced (and the shards')")
+    ap.add_argument("--shard", default="0/1", help="i/n: trace only the rays i mod n (into a shard file)")
     args = ap.parse_args(argv)
     rays = draw(args.rays, args.seed)
-    run_mc(rays, args.paths, args.seed, args.resume)
+    shard = tuple(int(x) for x in args.shard.split("/"))
+    run_mc(rays, args.paths, args.seed, args.resume, shard)
+    if args.mc_only or shard != (0, 1):
+        return
+    seconds = reference_pass(rays)
+    save(rays, args.paths, args.seed)
+    write_summary(rays, seconds)
 
 
 if __name__ == "__main__":

@@ -40,6 +40,7 @@ def _hemisphere(a, pre, origin, sun, n_u, n_phi):
     return weight @ truth.radiance(a, origin, dirs, sun, precomputed=pre).radiance
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("elevation", [10, 2, 0, -2, -5, -8])
 def test_the_ground_pixel_is_the_hemisphere_integral_of_the_references_own_sky(earth, elevation):
     a, pre = earth
@@ -76,3 +77,25 @@ def test_the_hemisphere_rule_integrates_the_cosine_and_the_forward_peak():
                 assert w.sum() == pytest.approx(math.pi, rel=5e-4)
                 vals.append(w @ ((1 - g * g) / (1 + g * g - 2 * g * (d @ sun)) ** 1.5 / (4 * math.pi)))
             assert vals[0] == pytest.approx(vals[1], rel=2e-3), (g, elevation)
+
+
+def test_the_tms_lights_phase_is_the_mie_phase_convolved_with_the_forward_peak():
+    # sh.convolve against closed forms: p ⊛ (isotropic) = 1/4π at every angle, and a convolution keeps
+    # the integral (∫ p ⊛ p dω = 1); then the forward-peak phases of O'Neil's g = 0.99 medium: below p
+    # within the peak's width (q ⊛ p at 0.35° is 0.39 p), p itself far from it, and the
+    # twice-scattered bound positive
+    from nauscat.physics import forward, mie, sh
+
+    g = 0.99
+    p = lambda t: mie.cornette_shanks_phase(t, g)
+    theta = np.array([1e-4, 0.006, 0.05, 1.0])
+    iso = sh.convolve(p, lambda t: np.full_like(t, 1 / (4 * math.pi)), theta)
+    assert np.allclose(iso * 4 * math.pi, 1.0, rtol=1e-5)
+    tt = np.concatenate([np.geomspace(1e-5, 0.1, 200), np.linspace(0.1, math.pi, 300)[1:]])
+    assert np.trapezoid(sh.convolve(p, p, tt) * 2 * math.pi * np.sin(tt), tt) == pytest.approx(1.0, abs=2e-3)
+    medium = multiple.Medium(Atmosphere.oneil(), 13)
+    nu = np.cos(np.radians([0.35, 40.0]))
+    p_sun, p_view = forward.phases(medium, nu)
+    ratio = p_sun / p(nu)
+    assert ratio[0] == pytest.approx(0.39, abs=0.02) and ratio[1] == pytest.approx(1.0, abs=0.02)
+    assert np.all(p_view <= p_sun) and np.all(forward.spread(medium, nu) > 0)

@@ -221,7 +221,12 @@ def single_scattering_terms(atmosphere, origin, directions, sun_direction, sampl
     extinction lowered by f·β_M,sca in both transmittances (the single-scattering term of Nakajima
     and Tanaka's TMS correction: the true phase and scattering, the scaled medium's transmittance).
     A delta may be (f, same_side(r, μ_view)): the view leg's lowering is then weighted by the share
-    of the forward peak on the view's side of the horizon at each point. Returns [L, L_f1, ...]."""
+    of the forward peak on the view's side of the horizon at each point; and (f, same_side,
+    forward_phase(ν) → (p_sun, p_view)): the extra light (what the lowering adds) is then
+    Mie-scattered with p_sun where the peak scattered it on the sun's leg and p_view where on the
+    view's, instead of the Mie phase (the phase convolved with the forward peak: light the peak
+    scattered is spread by it, which matters within a few peak widths of the sun). Returns
+    [L, L_f1, ...]."""
     a = atmosphere
     origin, dirs = as_rays(origin, directions)
     sun = np.asarray(sun_direction, dtype=float).reshape(3)
@@ -271,18 +276,38 @@ def single_scattering_terms(atmosphere, origin, directions, sun_direction, sampl
         s_m = np.einsum("nkq,nkqc->nc", rho_m, att)
         out[sl] = a.sun_irradiance * (scat_r * s_r + scat_m * s_m)
         for delta, dest in zip(deltas, scaled):
-            f, same_side = delta if isinstance(delta, tuple) else (delta, None)
-            if same_side is None:
-                mie_col = cols[1].copy()
-            else:  # only the part of the forward peak on the view's side of the horizon
-                weighted = rho_m * same_side(r, (b + t) / np.where(r > 0, r, 1.0))
-                totals = half * (weighted @ _W)
-                mie_col = (np.cumsum(totals, axis=1) - totals)[:, :, None] + half[:, :, None] * (weighted @ _S.T)
-            mie_col[lit] += sun_m
-            att_f = att * np.exp(f * mie_col[..., None] * a.beta_mie_scattering)
-            dest[sl] = a.sun_irradiance * (scat_r * np.einsum("nkq,nkqc->nc", rho_r, att_f)
-                                           + scat_m * np.einsum("nkq,nkqc->nc", rho_m, att_f))
+            nodes = dict(rho_r=rho_r, rho_m=rho_m, half=half, r=r, t=t, b=b, lit=lit, sun_m=sun_m, att=att)
+            dest[sl] = _tms_light(a, delta, nodes, cols[1], mu, scat_r, scat_m, out[sl])
     return [out] + scaled
+
+
+def _tms_light(a, delta, nodes, mie_view_col, mu, scat_r, scat_m, plain):
+    """One delta of single_scattering_terms for a chunk of rays: the single scattering with the
+    Mie extinction lowered by f·β_M,sca (see there). plain: the chunk's unlowered result."""
+    f, same_side, forward_phase = (tuple(delta) + (None, None))[:3] if isinstance(delta, tuple) else (delta, None, None)
+    rho_r, rho_m, half, lit, att = nodes["rho_r"], nodes["rho_m"], nodes["half"], nodes["lit"], nodes["att"]
+    if same_side is None:
+        mie_col = mie_view_col.copy()
+    else:  # only the part of the forward peak on the view's side of the horizon
+        r = nodes["r"]
+        weighted = rho_m * same_side(r, (nodes["b"] + nodes["t"]) / np.where(r > 0, r, 1.0))
+        totals = half * (weighted @ _W)
+        mie_col = (np.cumsum(totals, axis=1) - totals)[:, :, None] + half[:, :, None] * (weighted @ _S.T)
+    mie_col[lit] += nodes["sun_m"]
+    att_f = att * np.exp(f * mie_col[..., None] * a.beta_mie_scattering)
+    if forward_phase is None:
+        return a.sun_irradiance * (scat_r * np.einsum("nkq,nkqc->nc", rho_r, att_f)
+                                   + scat_m * np.einsum("nkq,nkqc->nc", rho_m, att_f))
+    # the light the peak forward-scattered is Mie-scattered with the convolved phases (physics/forward.py)
+    sun_f = np.zeros_like(mie_col)
+    sun_f[lit] = nodes["sun_m"]
+    on_sun = att * (np.exp(f * sun_f[..., None] * a.beta_mie_scattering) - 1.0)  # the peak on the sun's leg
+    extra = att_f - att  # ... and on the view's leg (the rest)
+    p_sun, p_view = forward_phase(mu)
+    return plain + a.sun_irradiance * (
+        scat_r * np.einsum("nkq,nkqc->nc", rho_r, extra)
+        + a.beta_mie_scattering * (p_sun[:, None] * np.einsum("nkq,nkqc->nc", rho_m, on_sun)
+                                   + p_view[:, None] * np.einsum("nkq,nkqc->nc", rho_m, extra - on_sun)))
 
 
 def transmittance(atmosphere, origin, directions, samples=256):

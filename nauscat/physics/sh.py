@@ -110,3 +110,29 @@ def delta_m(moments_to_l_plus_1: np.ndarray) -> tuple[float, np.ndarray]:
     lam = np.asarray(moments_to_l_plus_1, dtype=float)
     f = float(max(lam[-1], 0.0))
     return f, (lam[:-1] - f) / (1.0 - f)
+
+
+def convolve(phase, peak, theta) -> np.ndarray:
+    """(p ⊛ q)(θ) = ∫ p(s·v) q(s·sun) dω_s at the angles θ (radians) between v and the sun, for two
+    axially symmetric functions of the cosine (callables): the phase light takes when it is first
+    forward-scattered by the peak q and then scattered by p. Quadrature: around the sun, polar
+    angles ψ on sub-intervals shrinking geometrically towards 0 (q's core) with the target angle θ
+    as a boundary (p's core, at ψ = θ), Gauss–Legendre inside; the azimuth β about the sun by
+    Gauss–Legendre in β = π·u² (crowding at β = 0, where s meets v)."""
+    theta = np.atleast_1d(np.asarray(theta, dtype=float))
+    x, w = np.polynomial.legendre.leggauss(12)
+    xb, wb = np.polynomial.legendre.leggauss(96)
+    ub, wub = 0.5 * (xb + 1.0), 0.5 * wb
+    beta, w_beta = math.pi * ub**2, 2.0 * math.pi * ub * wub * 2.0  # both halves of the azimuth
+    cos_b = np.cos(beta)
+    out = np.empty_like(theta)
+    for i, th in enumerate(theta):
+        cuts = np.unique(np.concatenate([[0.0, math.pi], np.geomspace(1e-6, math.pi, 60),
+                                         th * np.array([0.5, 0.8, 0.95, 1.0, 1.05, 1.25, 2.0])]))
+        cuts = cuts[(cuts >= 0) & (cuts <= math.pi)]
+        lo, hi = cuts[:-1], cuts[1:]
+        psi = (0.5 * (hi - lo)[:, None] * x + 0.5 * (hi + lo)[:, None]).ravel()
+        w_psi = (0.5 * (hi - lo)[:, None] * w).ravel() * np.sin(psi)
+        cos_g = math.cos(th) * np.cos(psi)[:, None] + math.sin(th) * np.sin(psi)[:, None] * cos_b
+        out[i] = (w_psi * peak(np.cos(psi))) @ (phase(np.clip(cos_g, -1.0, 1.0)) @ w_beta)
+    return out

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import multiple, rays, reference, skylight
+from . import forward, multiple, rays, reference, skylight
 
 SKY, GROUND, SPACE = 2, 1, 0
 SINGLE_RELATIVE_ERROR = 1e-6
@@ -180,16 +180,27 @@ def _multiple_along(field, atmosphere, origin, dirs, sun, t0, t1, moment_sets):
 
 def deltas(atmosphere, resolution=None) -> tuple:
     """The TMS terms the single-scattering pass computes (known before any field is solved): the
-    gather medium's (with the same-side share), its coarse twin's, and the gather medium's without
-    the same-side share (the bound of that approximation)."""
+    gather medium's (with the same-side share and the phase convolved once with the forward peak),
+    its coarse twin's, the gather medium's without the same-side share (the bound of that
+    approximation) and with the phase convolved twice (the bound of light the peak scattered more
+    than once)."""
     res = resolution or multiple.Resolution()
     fine = multiple.medium_of(atmosphere, res.gather_l)
-    return (_delta(fine), _delta(multiple.medium_of(atmosphere, res.coarse().gather_l)), fine.f)
+    return tms_deltas(fine, multiple.medium_of(atmosphere, res.coarse().gather_l))
+
+
+def tms_deltas(fine, coarse) -> tuple:
+    """deltas() of a gather medium and its coarse twin (None: no error estimate)."""
+    side = _delta(fine)
+    return (side, _delta(coarse) if coarse is not None else 0.0, (fine.f, None, side[2]),
+            (fine.f, side[1], lambda nu: tuple(x + forward.spread(fine, nu) for x in forward.phases(fine, nu))))
 
 
 def _delta(medium):
-    """The TMS weight of a gather medium and its same-side share of the forward peak."""
-    return (medium.f, lambda r, mu: medium.same_side_fraction(medium.horizon_offset(r, mu)))
+    """The TMS weight of a gather medium, its same-side share of the forward peak and the phases of
+    the light the peak scattered (physics/forward.py)."""
+    return (medium.f, lambda r, mu: medium.same_side_fraction(medium.horizon_offset(r, mu)),
+            lambda nu: forward.phases(medium, nu))
 
 
 def single_parts(atmosphere, origin, directions, sun_direction, resolution=None, samples=128, sun_samples=64):
@@ -222,7 +233,7 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
     deltas = ()
     if n_field:
         g_fine = fine.medium(a, gather=True)
-        deltas = (_delta(g_fine), _delta(coarse.medium(a, gather=True)) if coarse is not None else 0.0, g_fine.f)
+        deltas = tms_deltas(g_fine, coarse.medium(a, gather=True) if coarse is not None else None)
     if single is not None:  # from single_parts, for the fields' resolution
         single, *tms = single
     else:
@@ -269,6 +280,9 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
         # view's side of the horizon; where the horizon cuts the peak that share is a model, bounded
         # by the difference to the whole peak (zero away from the horizon)
         uncertainty += np.abs(tms[2] - tms[0])
+        # light the peak scattered more than once takes a wider phase still: bounded by the TMS light
+        # with the envelope of the phase's change when convolved twice (physics/forward.py)
+        uncertainty += np.abs(tms[3] - tms[0])
         multiple_part = parts["second"] + parts["rest"] + forward
         if by_order:
             by[:, 1] = parts["second"] + forward

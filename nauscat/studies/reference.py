@@ -264,9 +264,24 @@ def _fields(atm, orders, res, tolerance, runner, progress, use_cache, version) -
             return hit
     fine, coarse = runner.solve_pair(atm, res, orders, tolerance, progress)
     pre = truth.Precomputed(fine, coarse, orders)
+    if fine.orders:  # the ground's sky irradiance, once here rather than in every worker
+        truth.ground_skylight(atm, pre)
     if use_cache:
         cache.store(key, pre)
     return pre
+
+
+def cached_fields(atm: Atmosphere, orders=None, resolution: multiple.Resolution | None = None,
+                  tolerance: float = 1e-3, use_cache: bool = True) -> truth.Precomputed:
+    """The precomputed fields (and the ground's sky irradiance) of an atmosphere for
+    truth.radiance(precomputed=...), solved in this process and cached on disk keyed by the
+    atmosphere, the grid and the code, as the reference images' are."""
+    res = resolution or multiple.Resolution()
+    runner = _Runner(1, None)
+    try:
+        return _fields(atm, orders, res, tolerance, runner, None, use_cache, cache.code_version(*_CODE))
+    finally:
+        runner.close()
 
 
 def _solve(atm, res, orders, tolerance):
