@@ -23,7 +23,7 @@ STILL_TO_SPLIT = {
                   "physics/reference.py single_scattering_terms", "physics/truth.py radiance",
                   "project/loader/libraries.py load_mlib", "project/loader/libraries.py load_material",
                   "project/xmlread.py parse", "studies/bench.py run_config", "studies/charts.py charts"},
-    "classes": {"project/loader/context.py Context", "render/resources/buffers.py GPUData"},
+    "classes": set(),
 }
 
 

@@ -11,6 +11,7 @@ from ...geometry.formats import REFUSED_FORMATS, SUPPORTED_FORMATS, model_extens
 from .. import model as m
 from ..registry import DATA_TYPES, USER_DATA_TYPES, AttrDef
 from ..xmlread import Node
+from .attrvalues import range_check, read_value
 from .context import Context, suggest, valid
 from .events import load_animation
 from .libraries import load_mlib
@@ -153,7 +154,7 @@ def load_user_attribute(ctx: Context, c: Node) -> None:
         return
     adef = AttrDef(name, dtype, user=True)
     has_value = any(a in c.attrs for a in ("value", "x", "y", "z", "w"))
-    default = ctx.read_value(c, adef, extra=("type", "name", "data", "context")) if has_value else None
+    default = read_value(ctx, c, adef, extra=("type", "name", "data", "context")) if has_value else None
     if default is None:
         zero = False if dtype.startswith("B") else 0 if dtype[0] in "IU" else 0.0
         default = zero if DATA_TYPES[dtype] == 1 else tuple([zero] * DATA_TYPES[dtype])
@@ -252,7 +253,7 @@ def load_projection(ctx: Context, child: Node, cam: m.Camera) -> None:
             value = ctx.number(child, a, "float")
             if value is None:
                 continue
-            ctx.range_check(child, ctx.registry["CAMERA"][a], value)
+            range_check(ctx, child, ctx.registry["CAMERA"][a], value)
             cam.values[a] = value
         cam.explicit.append(a)
 

@@ -5,7 +5,6 @@ through a table, file references resolved, references to named objects recorded 
 stage. No OpenGL here."""
 from __future__ import annotations
 
-import difflib
 import os
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -13,22 +12,12 @@ from typing import Any, Callable
 from ...errors import Diagnostics, LoadError, Location
 from ...files import Access
 from .. import model as m
-from ..registry import DATA_TYPES, AttrDef, AttrSet, new_registry
+from ..registry import AttrSet, new_registry
 from ..values import ValueProblem, parse_bool, parse_float, parse_int, trailing
 from ..xmlread import Node, read_file
+from .attrvalues import read_value
+from .messages import suggest, valid  # noqa: F401  (the loader's modules take them from here)
 from .paths import NAU3D_STOPS, exact_path_exists, resolve_path
-
-
-def suggest(word: str, choices) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    if not close and word.upper() in choices:
-        close = [word.upper()]
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
-def valid(choices) -> str:
-    choices = list(choices)
-    return "valid: " + (", ".join(choices) if choices else "(none)")
 
 
 @dataclass
@@ -43,7 +32,6 @@ class Ref:
     label: str | None = None  # the message calls the name this ("valueof context") instead of its kind
 
 
-_SCALAR_KINDS = {"FLOAT": "float", "DOUBLE": "float", "INT": "int", "UINT": "uint", "BOOL": "bool"}
 
 
 class Context:
@@ -137,76 +125,6 @@ class Context:
                 self.warn(message, node.attr_loc(attr))
         return value
 
-    def read_value(self, node: Node, adef: AttrDef, extra: tuple[str, ...] = ()):
-        """Read the value of an attribute child tag, by the attribute's data type (§3.1)."""
-        dtype = adef.dtype
-        if dtype == "STRING":
-            self.check_attrs(node, required=("name",), allowed=("fromLibrary",) + extra)
-            return node.get("name")
-        if dtype == "ENUM":
-            return self._read_enum(node, adef, extra)
-        n = DATA_TYPES.get(dtype, 1)
-        if n == 1:
-            self.check_attrs(node, required=("value",), allowed=extra)
-            value = self.number(node, "value", _SCALAR_KINDS[dtype])
-        else:
-            kind = "int" if dtype.startswith("I") else "uint" if dtype.startswith("UI") else \
-                "bool" if dtype.startswith("B") else "float"
-            value = self._read_vector(node, dtype, n, kind, extra)
-        if value is not None:
-            self.range_check(node, adef, value)
-        return value
-
-    def _read_enum(self, node: Node, adef: AttrDef, extra: tuple[str, ...]):
-        self.check_attrs(node, required=("value",), allowed=extra, ignored=("mipmap",))
-        raw = node.get("value")
-        if raw is None:
-            return None
-        raw = dict(adef.aliases).get(raw, raw)
-        if raw not in adef.options:
-            self.err(f"<{node.tag}> value '{raw}' is not allowed{suggest(raw, adef.options)}; {valid(adef.options)}",
-                     node.attr_loc("value"))
-            return None
-        return raw
-
-    def _read_vector(self, node: Node, dtype: str, n: int, kind: str, extra: tuple[str, ...] = ()):
-        if n == 2:
-            names = ("width", "height") if "width" in node.attrs or "height" in node.attrs else ("x", "y")
-            self.check_attrs(node, required=names, allowed=extra)
-            parts = [self.number(node, a, kind) for a in names]
-        elif dtype == "VEC4":
-            # x|r, y|g, z|b required; w|a optional and 0 when omitted (Nau3D's rule)
-            groups = (("x", "r"), ("y", "g"), ("z", "b"), ("w", "a"))
-            self.check_attrs(node, allowed=[a for g in groups for a in g] + list(extra))
-            parts = []
-            for idx, group in enumerate(groups):
-                present = [a for a in group if a in node.attrs]
-                if not present:
-                    if idx == 3:
-                        parts.append(0.0)
-                        continue
-                    self.err(f"<{node.tag}> needs the attribute '{group[0]}' (or '{group[1]}')", node.loc)
-                    return None
-                parts.append(self.number(node, present[0], kind))
-        else:
-            names = ("x", "y", "z", "w")[:n]
-            self.check_attrs(node, required=names, allowed=extra)
-            parts = [self.number(node, a, kind) for a in names]
-        if any(p is None for p in parts):
-            return None
-        return tuple(parts)
-
-    def range_check(self, node: Node, adef: AttrDef, value) -> bool:
-        for v in value if isinstance(value, tuple) else (value,):
-            if isinstance(v, bool):
-                continue
-            if (adef.min is not None and v < adef.min) or (adef.max is not None and v > adef.max):
-                lo = adef.min if adef.min is not None else "-inf"
-                hi = adef.max if adef.max is not None else "inf"
-                self.err(f"<{node.tag}> value {v:g} is out of range [{lo}, {hi}]", node.loc)
-                return False
-        return True
-
     def read_props(self, parent: Node, attrset: AttrSet, obj: m.Attributed, structural=(),
                    setter: Callable[[str, Any], None] | None = None, legacy: dict[str, str] | None = None) -> None:
         """Apply every attribute child tag of `parent` to `obj`, in document order (§3.1). An
@@ -225,7 +143,7 @@ class Context:
                 self.err(f"<{child.tag}> is read-only in {attrset.type_name.lower()} objects; it can be read "
                          f"with <valueof> but not set", child.loc)
                 continue
-            value = self.read_value(child, adef)
+            value = read_value(self, child, adef)
             if value is None:
                 continue
             if adef.ignored:

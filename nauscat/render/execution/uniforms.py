@@ -13,6 +13,7 @@ import numpy as np
 from ...errors import Diagnostic, ShaderError
 from ...project import model as m
 from ...project.registry import GLSL_TYPES
+from ..resources import getters
 from .transforms import CameraMatrices
 
 GL_TYPE_NAMES = {
@@ -266,10 +267,10 @@ GETTERS: dict[str, Callable[[m.ValueOf, Any], Getter]] = {
     "ARRAY_OF_TEXTURES_BINDING": _texture_arrays,
     "ARRAY_OF_IMAGE_TEXTURES": _texture_arrays,
     # images and buffers: render/buffers.py knows their values (GL enums for ENUM components)
-    "IMAGE_TEXTURE": lambda v, rt: rt.gpu.image_getter(v),
-    "BUFFER": lambda v, rt: rt.gpu.buffer_getter(v),
-    "BUFFER_BINDING": lambda v, rt: rt.gpu.binding_getter(v),
-    "BUFFER_MATERIAL": lambda v, rt: rt.gpu.binding_getter(v),
+    "IMAGE_TEXTURE": lambda v, rt: getters.image_getter(rt.gpu, v),
+    "BUFFER": lambda v, rt: getters.buffer_getter(rt.gpu, v),
+    "BUFFER_BINDING": lambda v, rt: getters.binding_getter(rt.gpu, v),
+    "BUFFER_MATERIAL": lambda v, rt: getters.binding_getter(rt.gpu, v),
 }
 
 

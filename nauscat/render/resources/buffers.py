@@ -27,17 +27,9 @@ from ...errors import LoadError, Location, NauscatError, ShaderError
 from ...project import model as m
 from ...project.registry import ELEMENT_SIZES
 from .blocks import Blocks
-from .formats import NUMPY_DTYPES
+from .formats import FORMAT_GL, NUMPY_DTYPES
 from ..gl.glquery import GL_MAX_ATOMIC_COUNTER_BUFFER_BINDINGS, GL_MAX_IMAGE_UNITS, GLQuery
 
-ACCESS_GL = {"READ_ONLY": 0x88B8, "WRITE_ONLY": 0x88B9, "READ_WRITE": 0x88BA}
-FORMAT_GL = {"R8": 0x8229, "R16": 0x822A, "R16F": 0x822D, "R32F": 0x822E, "R8I": 0x8231, "R8UI": 0x8232,
-             "R16I": 0x8233, "R16UI": 0x8234, "R32I": 0x8235, "R32UI": 0x8236, "RG8": 0x822B, "RG16": 0x822C,
-             "RG16F": 0x822F, "RG32F": 0x8230, "RG8I": 0x8237, "RG8UI": 0x8238, "RG16I": 0x8239, "RG16UI": 0x823A,
-             "RG32I": 0x823B, "RG32UI": 0x823C, "RGBA": 0x8058, "RGBA8": 0x8058, "RGBA16": 0x805B,
-             "RGBA16F": 0x881A, "RGBA32F": 0x8814, "RGBA8I": 0x8D8E, "RGBA8UI": 0x8D7C, "RGBA16I": 0x8D88,
-             "RGBA16UI": 0x8D76, "RGBA32I": 0x8D82, "RGBA32UI": 0x8D70}
-BUFFER_TYPE_GL = {"ATOMIC_COUNTER": 0x92C0, "SHADER_STORAGE": 0x90D2, "UNIFORM": 0x8A11}
 _BASE_CODES = (("UIVEC", "I"), ("IVEC", "i"), ("BVEC", "i"), ("DVEC", "d"), ("VEC", "f"), ("MAT", "f"),
                ("UINT", "I"), ("INT", "i"), ("BOOL", "i"), ("DOUBLE", "d"), ("FLOAT", "f"))
 
@@ -347,89 +339,6 @@ class GPUData:
                 rt.warn_once(f"material '{material.name}' binds buffer '{b.buffer}' as {kind} at binding {point}, "
                              f"which shader '{shader}' does not use", b.loc)
 
-    # ------------------------------------------------------------------ valueof getters
-    def image_getter(self, v: m.ValueOf):
-        rt, comp, unit, current = self.rt, v.component, v.id, v.context == "CURRENT"
-
-        def value(dc):
-            mat = dc.material if current else rt.materials.get(v.context)
-            b = next((i for i in mat.images if i.unit == unit), None) if mat is not None else None
-            if b is None:
-                rt.warn_once(f"valueof '{v.uniform}' asks IMAGE_TEXTURE unit {unit}, but material "
-                             f"'{mat.name if mat else v.context}' binds no image there", v.loc)
-                return unit if comp == "UNIT" else 0
-            if comp == "ACCESS":
-                return ACCESS_GL[b.values["ACCESS"]]
-            if comp == "INTERNAL_FORMAT":
-                return FORMAT_GL[b.values["INTERNAL_FORMAT"] or rt.resources.texture_format(b.texture)]
-            if comp == "TEX_ID":
-                return rt.resources.texture(b.texture, b.loc).glo
-            return b.values[comp]  # UNIT, LEVEL, CLEAR
-        return value
-
-    def buffer_getter(self, v: m.ValueOf, qname: str | None = None):
-        rt, comp = self.rt, v.component
-
-        def attribute(name: str):
-            bdef = rt.project.buffer(name)
-            if comp == "ID":
-                return self.buffer(name, v.loc).glo
-            if comp == "CLEAR":
-                return int(bdef.values["CLEAR"] == "BY_FRAME")
-            return bdef.values[comp]
-        if qname is not None or v.type == "BUFFER":
-            return lambda dc: attribute(qname or v.context)
-        return attribute
-
-    def binding_getter(self, v: m.ValueOf):
-        rt, comp, point, current = self.rt, v.component, v.id, v.context == "CURRENT"
-        of_buffer = self.buffer_getter(v, qname=None) if v.type == "BUFFER_MATERIAL" else None
-
-        def value(dc):
-            mat = dc.material if current else rt.materials.get(v.context)
-            b = next((x for x in mat.buffers if x.point == point), None) if mat is not None else None
-            if b is None:
-                rt.warn_once(f"valueof '{v.uniform}' asks the buffer at binding point {point}, but material "
-                             f"'{mat.name if mat else v.context}' binds none there", v.loc)
-                return 0
-            if of_buffer is not None:
-                return of_buffer(b.buffer)
-            return BUFFER_TYPE_GL[b.kind] if comp == "TYPE" else b.values[comp]
-        return value
-
-    # ------------------------------------------------------------------ saving (scripts)
-    def save_texture(self, qname: str, folder: str) -> str:
-        from ...files import write_png
-
-        arr = self.read_texture(qname)
-        if arr.dtype != np.uint8:
-            scale = 255.0 if arr.dtype.kind == "f" else 255.0 / max(1, np.iinfo(arr.dtype).max)
-            arr = (np.clip(np.nan_to_num(arr.astype(np.float64) * scale), 0, 255) + 0.5).astype(np.uint8)
-        if arr.shape[2] == 2:
-            arr = np.concatenate([arr, np.zeros_like(arr[..., :1])], axis=2)
-        path = os.path.join(folder, f"{safe_name(qname)}.{self.rt.frame}.png")
-        write_png(path, arr[..., 0] if arr.shape[2] == 1 else arr)
-        return path
-
-    def save_buffer(self, qname: str, folder: str) -> str:
-        """The buffer as text, one element of its structure per line; raw bytes (.nbb) without one."""
-        from ...files import atomic_write, write_text
-
-        data = self.read_bytes(qname)
-        bdef = self.rt.project.buffer(qname)
-        base = os.path.join(folder, f"{safe_name(qname)}.{self.rt.frame}")
-        if not bdef.fields:
-            atomic_write(base + ".nbb", lambda fh: fh.write(data))
-            return base + ".nbb"
-        codes = [codec(f) for f in bdef.fields]
-        stride = sum(ELEMENT_SIZES[f] for f in bdef.fields)
-        lines = []
-        for start in range(0, len(data) - stride + 1, stride):
-            values = struct.unpack(f"<{''.join(f'{n}{c}' for c, n in codes)}", data[start:start + stride])
-            lines.append(" ".join(f"{x:.9g}" if isinstance(x, float) else str(x) for x in values))
-        write_text(base + ".txt", "\n".join(lines) + "\n")
-        return base + ".txt"
-
     def release(self) -> None:
         for buf in self.buffers.values():
             buf.release()
@@ -441,3 +350,37 @@ class GPUData:
 def safe_name(qname: str) -> str:
     """A file name from an object's qualified name: 'Lib::tex' -> 'Lib_tex' (never a path)."""
     return re.sub(r"[^A-Za-z0-9._-]+", "_", qname).strip("._") or "unnamed"
+
+
+def save_texture(gpu, qname: str, folder: str) -> str:
+    """A texture as a PNG in `folder` (scripts' saveTexture), named after it and the frame."""
+    from ...files import write_png
+
+    arr = gpu.read_texture(qname)
+    if arr.dtype != np.uint8:
+        scale = 255.0 if arr.dtype.kind == "f" else 255.0 / max(1, np.iinfo(arr.dtype).max)
+        arr = (np.clip(np.nan_to_num(arr.astype(np.float64) * scale), 0, 255) + 0.5).astype(np.uint8)
+    if arr.shape[2] == 2:
+        arr = np.concatenate([arr, np.zeros_like(arr[..., :1])], axis=2)
+    path = os.path.join(folder, f"{safe_name(qname)}.{gpu.rt.frame}.png")
+    write_png(path, arr[..., 0] if arr.shape[2] == 1 else arr)
+    return path
+
+def save_buffer(gpu, qname: str, folder: str) -> str:
+    """The buffer as text, one element of its structure per line; raw bytes (.nbb) without one."""
+    from ...files import atomic_write, write_text
+
+    data = gpu.read_bytes(qname)
+    bdef = gpu.rt.project.buffer(qname)
+    base = os.path.join(folder, f"{safe_name(qname)}.{gpu.rt.frame}")
+    if not bdef.fields:
+        atomic_write(base + ".nbb", lambda fh: fh.write(data))
+        return base + ".nbb"
+    codes = [codec(f) for f in bdef.fields]
+    stride = sum(ELEMENT_SIZES[f] for f in bdef.fields)
+    lines = []
+    for start in range(0, len(data) - stride + 1, stride):
+        values = struct.unpack(f"<{''.join(f'{n}{c}' for c, n in codes)}", data[start:start + stride])
+        lines.append(" ".join(f"{x:.9g}" if isinstance(x, float) else str(x) for x in values))
+    write_text(base + ".txt", "\n".join(lines) + "\n")
+    return base + ".txt"

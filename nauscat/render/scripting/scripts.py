@@ -15,6 +15,7 @@ from typing import Any
 
 from ...errors import Diagnostic, Location, NauscatError, ScriptError
 from ...project import model as m
+from ..resources import buffers
 from . import objects
 
 SCRIPTABLE = ("RENDERER", "CAMERA", "LIGHT", "PASS") + objects.TYPES
@@ -132,12 +133,12 @@ class ScriptAPI:
         name = str(name)
         if self.rt.project.texture(name) is None and self.rt.project.attachment_owner(name) is None:
             raise NauscatError(f"saveTexture: no texture '{name}' (give its qualified name, Lib::texture)")
-        return self.rt.gpu.save_texture(name, self._save_folder())
+        return buffers.save_texture(self.rt.gpu, name, self._save_folder())
 
     def saveBuffer(self, name: str) -> str:
         """Write buffer `name` to <name>.<frame>.txt (one element of its structure a line), or raw bytes
         to .nbb when it has no structure; returns the path."""
-        return self.rt.gpu.save_buffer(self._buffer_name(name), self._save_folder())
+        return buffers.save_buffer(self.rt.gpu, self._buffer_name(name), self._save_folder())
 
 
 def api_functions(api: ScriptAPI) -> dict[str, Any]:
