@@ -86,6 +86,18 @@ EXPLAINED: dict[str, tuple[str, str]] = {
 }
 
 
+# projects whose picture is random content (a RANDOM_* texture drawn as it is): compared by statistics,
+# per channel mean and standard deviation within STAT_LEVELS, not pixel by pixel
+RANDOM = {"textureWrap/textureWrap.xml":
+          "tests/test_parity.py::test_random_uniform_content_has_the_uniform_distributions_statistics"}
+STAT_LEVELS = 3.0
+
+
+def statistics(image: np.ndarray) -> tuple[list[float], list[float]]:
+    rgb = screen.as_screen(image).reshape(-1, 3).astype(np.float64)
+    return [round(float(x), 2) for x in rgb.mean(axis=0)], [round(float(x), 2) for x in rgb.std(axis=0)]
+
+
 def discover(corpus: Path) -> list[Path]:
     return sorted(p for p in corpus.rglob("*.xml") if b"<project" in p.read_bytes()[:3000])
 
@@ -176,6 +188,12 @@ def judge(rel: str, nau: dict, ours: dict, corpus: Path) -> dict:
     if d.matches:
         row["outcome"] = "matches"
         return row
+    if rel in RANDOM:
+        (ma, sa), (mb, sb) = statistics(ref), statistics(ours["final"])
+        row["statistics"] = {"nau3d_mean": ma, "nau3d_std": sa, "nauscat_mean": mb, "nauscat_std": sb}
+        if max(abs(x - y) for x, y in zip(ma + sa, mb + sb)) <= STAT_LEVELS:
+            row.update(outcome="matches-statistics", test=RANDOM[rel])
+            return row
     row["first_pass"] = screen.first_differing_pass(ref, ours["names"], ours["states"]) or \
         "(the clear: pixels no pass draws)"
     if rel in EXPLAINED:
@@ -223,7 +241,7 @@ def contact_sheet(rows: list[dict], pictures: dict[str, tuple], path: Path, widt
     sheet.save(path)
 
 
-OUTCOMES = ("matches", "differs-explained", "differs", "nau3d-fails", "nauscat-refuses")
+OUTCOMES = ("matches", "matches-statistics", "differs-explained", "differs", "nau3d-fails", "nauscat-refuses")
 
 
 def why(row: dict) -> str:
@@ -235,6 +253,11 @@ def why(row: dict) -> str:
         return f"Nau3D: `{row['nau3d_line']}`; {ours}"
     if o == "nauscat-refuses":
         return row["nauscat_reason"]
+    if o == "matches-statistics":
+        st = row["statistics"]
+        return (f"random content: per-channel mean {st['nau3d_mean']} / {st['nauscat_mean']}, standard deviation "
+                f"{st['nau3d_std']} / {st['nauscat_std']} (Nau3D / nauscat, within {STAT_LEVELS:g} levels; test: "
+                f"{row['test']})")
     text = f"first differing pass: {row['first_pass']}" if o != "matches" else ""
     if o == "differs-explained":
         text += f"; {row['why']} (test: {row['test']})"
@@ -245,11 +268,12 @@ def why(row: dict) -> str:
 
 def table(rows: list[dict], name: str, seconds: float) -> str:
     counts = {o: sum(r["outcome"] == o for r in rows) for o in OUTCOMES}
-    both = counts["matches"] + counts["differs-explained"] + counts["differs"]
+    both = counts["matches"] + counts["matches-statistics"] + counts["differs-explained"] + counts["differs"]
     lines = [f"# Parity with Nau3D: {name}", "",
              f"{len(rows)} projects in nauscat's scope; both engines draw {both}: {counts['matches']} match "
              f"(mean <= {screen.MATCH_MEAN:g} levels, <= {100 * screen.MATCH_OFF:g} % of pixels off by > "
-             f"{screen.OFF_LEVELS}), {counts['differs-explained']} differ with the reason explained and tested, "
+             f"{screen.OFF_LEVELS}), {counts['matches-statistics']} match in their statistics (random content), "
+             f"{counts['differs-explained']} differ with the reason explained and tested, "
              f"{counts['differs']} differ unexplained. Nau3D itself fails on {counts['nau3d-fails']}; nauscat "
              f"refuses {counts['nauscat-refuses']} that Nau3D draws. ({seconds:.0f} s)", "",
              "| project | outcome | mean (levels) | off > 24 | FLIP | notes |", "|---|---|---|---|---|---|"]

@@ -291,9 +291,10 @@ def test_a_models_missing_texture_is_a_warning_and_neutral_white(write_files, ru
     rt = runtime_factory(project)
     img = rt.render().read()
     left, right = img[LEFT_PX][:3].astype(int), img[RIGHT_PX][:3].astype(int)
-    # Kd (1,0,0) times white, light 0.5 at N.L = 1 plus the default ambient 0.2: 0.7 of full red
-    assert left[0] == pytest.approx(0.7 * 255, abs=1) and left[1] == left[2] == 0
-    assert right[1] == pytest.approx(0.7 * 255, abs=1)
+    # as untextured (Nau3D leaves the unit empty): Kd (1,0,0) times light 0.5 at N.L = 1, plus Nau3D's
+    # default material's fixed 0.3 Kd: 0.8 of full red
+    assert left[0] == pytest.approx(0.8 * 255, abs=1) and left[1] == left[2] == 0
+    assert right[1] == pytest.approx(0.8 * 255, abs=1)
     (w,) = [d for d in rt.diagnostics if "fabric1.rgb" in d.message]
     assert w.severity == "warning" and "is missing" in w.message and "neutral 1x1 white" in w.message
     assert str(root / "two.mtl") in w.message and "map_Kd of material 'left'" in w.message
@@ -308,7 +309,8 @@ def test_a_models_texture_is_drawn_when_present(write_files, runtime_factory):
     project, root = two_triangles(write_files, "newmtl left\nKd 1 1 1\nmap_Kd blue.png\nnewmtl right\nKd 0 1 0\n")
     Image.new("RGBA", (2, 2), (0, 0, 255, 255)).save(root / "blue.png")
     img = runtime_factory(project).render().read()
-    assert tuple(img[LEFT_PX][:3]) == (0, 0, pytest.approx(178, abs=1))  # white Kd times the blue texel, 0.7 lit
+    # (white Kd x light 0.5 x N.L 1 + 0.3) times the blue texel: 0.8 of blue
+    assert tuple(img[LEFT_PX][:3]) == (0, 0, pytest.approx(204, abs=1))
 
 
 DECLARED = """<?xml version="1.0"?>
@@ -484,14 +486,14 @@ def test_geometry_terrain_renders_the_height_map_lit_from_its_light(runtime_fact
     light["DIRECTION"] = (*(-d), 0.0)
     light["NORMALIZED_DIRECTION"] = (*(-d / np.linalg.norm(d)), 0.0)
     flipped = rt.render().read()[..., :3].astype(float)
-    # lit from above, slopes facing the sun reach white (0.8 x (0.9 N.L + 0.4) > 1), as in Nau3D's own
-    # screenshot; lit from below, the terrain keeps only the ambient 0.8 x 0.4 of white: where it is,
+    # lit from above, slopes facing the sun reach white (0.8 x (0.9 N.L + 0.3) > 1), as in Nau3D's own
+    # screenshot; lit from below, the terrain keeps only the ambient 0.8 x 0.3 of white: where it is,
     # the turned-round render is dark against the white sky
     terrain = np.abs(flipped - 255).max(axis=2) > 8
     assert terrain[-21:].all(), "the lower third of the frame is terrain"
     assert not terrain[:3].any(), "the top rows are sky"
-    assert flipped[terrain].mean() == pytest.approx(0.8 * 0.4 * 255, abs=8)
-    # a level patch (N.L = 2.5 / |(1, -2.5, -2)| = 0.75) gives 0.86 of white: most of the terrain is brighter
+    assert flipped[terrain].mean() == pytest.approx(0.8 * 0.3 * 255, abs=8)
+    # a level patch (N.L = 2.5 / |(1, -2.5, -2)| = 0.75) gives 0.8 x (0.9 x 0.75 + 0.3) = 0.78 of white: most of the terrain is brighter
     assert img[terrain].mean() > 180 and np.median(img[terrain]) > 200
 
 

@@ -259,7 +259,8 @@ def test_an_nbo_material_texture_inside_the_project_is_drawn(write_files, runtim
     root = nbo_project(write_files, "tex\\blue.png")  # Nau3D writes Windows paths
     blue_png(root / "tex" / "blue.png")
     r, g, b = runtime_factory(nauscat.load(str(root / "p.xml"))).render().read()[INSIDE_TRI][:3].astype(int)
-    assert (r, g, b) == (0, 0, 128)  # the blue texel times white diffuse, lit 0.5 at N.L = 1 (ambient 0)
+    # Nau3D's default material: (white diffuse x light 0.5 x N.L 1 + its fixed 0.3) times the blue texel
+    assert (r, g, b) == (0, 0, 204)
 
 
 def test_an_nbo_material_texture_outside_the_project_follows_the_folder_rule(write_files, runtime_factory, tmp_path):
@@ -270,14 +271,14 @@ def test_an_nbo_material_texture_outside_the_project_follows_the_folder_rule(wri
         runtime_factory(nauscat.load(str(root / "p.xml"), strict=True)).render()
     assert "outside the project's folder" in info.value.diagnostics[0].message
     allowed = nauscat.load(str(root / "p.xml"), allow_outside=[str(outside)])
-    assert runtime_factory(allowed).render().read()[INSIDE_TRI][2] == 128  # allowed, it is read
+    assert runtime_factory(allowed).render().read()[INSIDE_TRI][2] == 204  # allowed, it is read
 
 
 def test_an_nbo_naming_a_missing_texture_is_drawn_white_with_a_warning(write_files, runtime_factory):
     root = nbo_project(write_files, "tex\\none.png")
     rt = runtime_factory(nauscat.load(str(root / "p.xml")))
     r, g, b = rt.render().read()[INSIDE_TRI][:3].astype(int)
-    assert (r, g, b) == (128, 128, 128)  # the neutral white texture: as without one
+    assert (r, g, b) == (204, 204, 204)  # the neutral white texture: as without one (0.5 + 0.3 of white)
     (w,) = [d for d in rt.diagnostics if "none.png" in d.message]
     assert w.severity == "warning" and "diffuse texture of material 'T'" in w.message
 

@@ -157,3 +157,19 @@ def test_a_sampler_array_shrunk_to_one_element_is_set_and_nau3d_differs_located(
     assert (out[:, 56:] == (255, 0, 0)).all() and (out[:, 36:44] == (0, 255, 0)).all()
     (w,) = [d for d in rt.diagnostics if "one active element" in d.message]
     assert "'tex1[0]'" in w.message and "Nau3D does not" in w.message and w.location.line_col[0] == 52
+
+
+def test_random_uniform_content_has_the_uniform_distributions_statistics(write_files, runtime_factory):
+    """Nau3D fills CONTENT RANDOM_UNIFORM with rand() / RAND_MAX per component (GLTexture, seeded by
+    SEED) and nauscat with numpy's PCG64: not the same texels, the same distribution. Drawn 1:1 through
+    a quad (NEAREST), each channel of 128x128 texels has the uniform's mean 127.5 and standard deviation
+    255 / sqrt(12) = 73.6 levels, each within 4 standard errors (2.6 and, generously, 1.8 levels); the parity table
+    compares textureWrap's random picture by these statistics."""
+    mlib = """
+ <textures><texture name="noise"><WIDTH value="128"/><HEIGHT value="128"/><INTERNAL_FORMAT value="RGBA"/>
+  <CONTENT value="RANDOM_UNIFORM"/></texture></textures>""" + show_material("show.frag", "noise", "")
+    root = quad_project(write_files, mlib, (128, 128), {"show.frag": SHOW_FS})
+    rgb = runtime_factory(nauscat.load(str(root / "p.xml"))).render().read()[..., :3].reshape(-1, 3).astype(float)
+    n, sigma = rgb.shape[0], 255.0 / np.sqrt(12.0)
+    np.testing.assert_allclose(rgb.mean(axis=0), 127.5, atol=4 * sigma / np.sqrt(n))
+    np.testing.assert_allclose(rgb.std(axis=0), sigma, atol=4 * sigma / np.sqrt(2 * n) * 1.1)

@@ -116,12 +116,13 @@ RIGHT_PX = (20, 24)
 
 
 def test_obj_with_mtl_drawn_by_default_material(write_files, runtime_factory):
-    """No maps: each MTL material is a copy of __nauDefault with its Kd: diffuse·(light·N·L + ambient)."""
+    """No maps: each MTL material is a copy of __nauDefault with its Kd: Kd·light·N·L + 0.3·Kd (Nau3D's
+    default material's fixed ambient)."""
     rt, img = render(write_files, runtime_factory)
     left, right = img[LEFT_PX][:3].astype(int), img[RIGHT_PX][:3].astype(int)
-    # Kd (1,0,0), light colour 0.5, N·L = 1, ambient 0.2 (the default COLOR AMBIENT) -> 0.7
-    assert left[0] == pytest.approx(0.7 * 255, abs=1) and left[1] == 0 and left[2] == 0
-    assert right[1] == pytest.approx(0.7 * 255, abs=1) and right[0] == 0
+    # Kd (1,0,0), light colour 0.5, N·L = 1, plus 0.3 Kd -> 0.8
+    assert left[0] == pytest.approx(0.8 * 255, abs=1) and left[1] == 0 and left[2] == 0
+    assert right[1] == pytest.approx(0.8 * 255, abs=1) and right[0] == 0
     assert img[2, 2, :3].max() == 0  # background: the viewport's CLEAR_COLOR
 
 
@@ -151,7 +152,7 @@ def test_injected_colour_replaces_only_named_parts(write_files, runtime_factory)
               </map></injectionMaps>"""
     _, img = render(write_files, runtime_factory, body)
     assert tuple(img[LEFT_PX][:3]) == (0, 0, 255)
-    assert img[RIGHT_PX][1] == pytest.approx(0.7 * 255, abs=1)  # not matched: default material
+    assert img[RIGHT_PX][1] == pytest.approx(0.8 * 255, abs=1)  # not matched: default material
 
 
 def test_back_faces_culled_unless_state_says_otherwise(write_files, runtime_factory):

@@ -163,7 +163,15 @@ def _renderer(v: m.ValueOf, rt) -> Getter:
     comp = v.component
     if comp in MATRICES:
         return lambda dc: dc.renderer_matrix(comp)
-    special = {"TEXTURE_COUNT": lambda dc: len(dc.material.textures) if dc.material else 0,
+    def texture_count(dc) -> int:
+        """The material's textures; a model's texture whose file is missing is not one (as in Nau3D,
+        whose material then has no texture on that unit, though nauscat binds the neutral one)."""
+        if dc.material is None:
+            return 0
+        res = dc.runtime.resources
+        return sum(id(res.texture(tb.texture, tb.loc)) not in res.absent_textures for tb in dc.material.textures)
+
+    special = {"TEXTURE_COUNT": texture_count,
                "LIGHT_COUNT": lambda dc: len(dc.lights), "FRAME_COUNT": lambda dc: dc.runtime.frame_count,
                "TIMER": lambda dc: dc.runtime.elapsed_seconds()}
     if comp in special:

@@ -86,6 +86,7 @@ class Resources:
         self.files_read: list[str] = []  # shaders and their includes, images, models: for capture hashes
         self.max_3d = int(ctx.info.get("GL_MAX_3D_TEXTURE_SIZE", 256))
         self.max_layers = int(ctx.info.get("GL_MAX_ARRAY_TEXTURE_LAYERS", 256))
+        self.absent_textures: set[int] = set()  # a model's missing texture: bound neutral, not in TEXTURE_COUNT
         self.mipmapped: set[int] = set()  # ids of the textures made with a mip chain (valueof TEXTURE LEVELS)
         self._quad: SceneItem | None = None
         self.gpu_buffer: Callable | None = None  # GPUData.buffer: the library buffers <buffers> geometry reads

@@ -95,7 +95,10 @@ def image_texture(res, tdef: m.TextureDef):
             by = f", named by {tdef.named_by}," if tdef.named_by else ""
             res.warn(f"texture image {path}{by} {reason}: drawn with a neutral 1x1 white texture instead, as Nau3D "
                      "does", tdef.loc)
-            return neutral_texture(res.ctx)
+            tex = neutral_texture(res.ctx)
+            if tdef.fallback == "model":  # Nau3D's Material::createTexture leaves the unit empty: not counted
+                res.absent_textures.add(id(tex))
+            return tex
     data = decode_image(res, path, "texture image", tdef.loc)
     return _upload_2d(res, data, tdef.mipmap)
 
