@@ -23,6 +23,7 @@ nav:
   - Bench, budget and stability: studies.md
   - Nau3D's format and projects: corpus.md
   - nauscat's projects in Nau3D: nau3d-export.md
+  - Parity with Nau3D itself: parity.md
   - Threat model: threat-model.md
   - Command line: cli.md
   - Python API: api.md

@@ -5,8 +5,8 @@ demo under Xvfb on llvmpipe) and by nauscat at the same size, compared as a scre
 For each project of the corpus folders given (default ../shared/nau3d-projects), in nauscat's scope
 (bench/corpus.py's list of out-of-scope features):
   1. Nau3D: shot.sh PROJECT.xml SHOT.png 8 (cached under --cache, default /tmp/parity/nau3d: a rerun
-     only compares); a window of one colour (Nau3D still loading on a busy machine) is shot again after
-     30 s, then 60 s. Its window is the project's size (640x360 when it sets none). Exit 3 is "Nau3D
+     only compares); a window of one colour (Nau3D still loading on a busy machine) or one not yet
+     reshaped to the project's size is shot again after 30 s, then 60 s. Its window is the project's size (640x360 when it sets none). Exit 3 is "Nau3D
      itself fails", with the last line of its log before the exit.
   2. nauscat, in a child process at the shot's size (or the project's, when Nau3D failed): loaded
      without --lenient (the models folder allowed, scripts allowed, writing to a temporary folder), or,
@@ -28,6 +28,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -106,8 +107,34 @@ def slug(name: str, rel: str) -> str:
     return f"{name}__" + rel.replace("/", "__").replace(" ", "_")
 
 
-def uniform(png: Path) -> bool:
-    return png.exists() and len(np.unique(_png(str(png)).reshape(-1, 3), axis=0)) == 1
+def unsettled(png: Path) -> bool:
+    """Whether the shot shows Nau3D before its first frame (one colour), or before its window took the
+    project's size: GLUT opens 640x360 and reshapes after the project is read, and until then only a
+    640x360 corner is drawn (all black beyond it)."""
+    if not png.exists():
+        return False
+    a = _png(str(png))
+    if len(np.unique(a.reshape(-1, 3), axis=0)) == 1:
+        return True
+    return (a.shape[0] > 360 and not a[360:].any()) or (a.shape[1] > 640 and not a[:, 640:].any())
+
+
+TIMED_OUT = 124
+
+
+def run_shot(project: Path, png: Path, seconds: int) -> int:
+    """shot.sh in its own process group; past its bound (a busy machine: the screenshot can hang) the
+    whole group (Xvfb, Nau3D, import) is ended and TIMED_OUT returned."""
+    p = subprocess.Popen(["nice", "-n", "10", str(SHOT), str(project), str(png), str(seconds)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        return p.wait(timeout=seconds + 60)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        with open(str(png) + ".log", "a") as log:
+            log.write(f"shot.sh took over {seconds + 60} s (the screenshot did not come back)\n")
+        return TIMED_OUT
 
 
 def nau3d_shot(project: Path, png: Path, waits: tuple[int, ...] = SHOT_WAITS) -> dict:
@@ -116,14 +143,13 @@ def nau3d_shot(project: Path, png: Path, waits: tuple[int, ...] = SHOT_WAITS) ->
     one colour); such a shot is taken again after a longer wait, up to the last of `waits`."""
     rc_file = Path(str(png) + ".rc")
     cached = rc_file.read_text().split() if rc_file.exists() else []
-    if not cached or (cached[0] == "0" and uniform(png) and int(cached[-1]) < waits[-1]):
+    if not cached or (cached[0] == "0" and unsettled(png) and int(cached[-1]) < waits[-1]):
         png.parent.mkdir(parents=True, exist_ok=True)
         for seconds in [w for w in waits if not cached or w > int(cached[-1])]:
-            r = subprocess.run(["nice", "-n", "10", str(SHOT), str(project), str(png), str(seconds)],
-                               capture_output=True, timeout=seconds + 90)
-            cached = [str(r.returncode), str(seconds)]
+            code = run_shot(project, png, seconds)
+            cached = [str(code), str(seconds)]
             rc_file.write_text(" ".join(cached))
-            if r.returncode != 0 or not uniform(png):
+            if code not in (0, TIMED_OUT) or (code == 0 and not unsettled(png)):
                 break
     log = Path(str(png) + ".log")
     lines = [ln.strip() for ln in (log.read_text(errors="replace").splitlines() if log.exists() else [])
