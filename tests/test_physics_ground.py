@@ -99,3 +99,29 @@ def test_the_tms_lights_phase_is_the_mie_phase_convolved_with_the_forward_peak()
     ratio = p_sun / p(nu)
     assert ratio[0] == pytest.approx(0.39, abs=0.02) and ratio[1] == pytest.approx(1.0, abs=0.02)
     assert np.all(p_view <= p_sun) and np.all(forward.spread(medium, nu) > 0)
+
+
+def test_the_sun_disc_rule_is_radons_seven_points():
+    # `nauscat reference --sun-disc` (Bruneton's 0.00935/2 rad): the average over a uniform disc
+    # by Radon's rule. Its weights sum to 1, its centroid is the sun, and it integrates the
+    # quadratics in the offset exactly: the mean of x² over a disc of radius ρ is ρ²/4
+    from nauscat.studies.reference import sun_disc
+
+    sun = zenith_of(80.0)
+    radius = 0.00935 / 2
+    rule = sun_disc(sun, radius)
+    weights = np.array([w for w, _ in rule])
+    dirs = np.array([d for _, d in rule])
+    assert weights.sum() == pytest.approx(1.0) and len(rule) == 7
+    assert np.allclose(np.linalg.norm(dirs, axis=1), 1.0)
+    offsets = dirs / (dirs @ sun)[:, None] - sun  # on the tangent plane, ρ = tan(radius)
+    assert np.allclose(weights @ offsets, 0.0, atol=1e-15)
+    e1 = np.cross(sun, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    assert weights @ (offsets @ e1) ** 2 == pytest.approx(math.tan(radius) ** 2 / 4, rel=1e-9)
+    assert weights @ (offsets @ e1) ** 3 == pytest.approx(0.0, abs=1e-18)
+
+
+def zenith_of(deg):
+    t = math.radians(deg)
+    return np.array([math.sin(t), 0.0, math.cos(t)])

@@ -316,7 +316,8 @@ def cmd_reference(args, options) -> int:
     with Progress(None, "reference", delay=1.0) as bar:  # one bar from the start: the fields, then the tiles
         ref = R.reference_image(project, target.pipeline, args.size, args.samples, args.sun_samples, orders=orders,
                                 ozone=not args.no_ozone, ground=not args.no_ground, texture=args.ground_texture,
-                                workers=args.workers, dask_address=args.dask, progress=bar.track)
+                                workers=args.workers, dask_address=args.dask, progress=bar.track,
+                                sun_radius=args.sun_disc)
     seconds = time.perf_counter() - t0
     exposure = R.exposure_of(project)
     files = R.layout_paths(args.output)

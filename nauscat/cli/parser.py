@@ -226,6 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--orders", type=_orders, default="all", metavar="N|all",
                      help="scattering orders: 1 (single scattering and the directly lit ground), N (orders 1..N) "
                           "or all (converged; the default)")
+    ref.add_argument("--sun-disc", nargs="?", type=float, const=0.00935 / 2, default=0.0, metavar="RADIANS",
+                     help="a sun disc of that angular radius instead of a point (alone: Bruneton's demo, "
+                          "0.00935/2 rad); rays traced 7 times")
     ref.add_argument("--no-ozone", action="store_true", help="leave the atmosphere's ozone out")
     ref.add_argument("--no-ground", action="store_true", help="a black ground (no light reflected by it)")
     ref.add_argument("--ground-texture", metavar="IMAGE",

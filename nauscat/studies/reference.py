@@ -173,7 +173,7 @@ def reference_image(project: m.Project, pipeline: str | None = None, size: tuple
                     ozone=NOT_GIVEN, ground=NOT_GIVEN, progress=None, workers: int | None = None,
                     dask_address: str | None = None, atmosphere: Atmosphere | None = None, texture=None,
                     resolution: multiple.Resolution | None = None, tolerance: float = 1e-3,
-                    use_cache: bool = True, tile_rays: int = 4096):
+                    use_cache: bool = True, tile_rays: int = 4096, sun_radius: float = 0.0):
     """The reference image of a project's view (top row first).
 
     Given none of orders/ozone/ground (the pre-truth form `reference_image(project, pipeline, size
@@ -186,7 +186,10 @@ def reference_image(project: m.Project, pipeline: str | None = None, size: tuple
     declared). `atmosphere` replaces the project's (the camera and sun stay the project's),
     `texture` gives the ground's albedo texture, `resolution` the multiple-scattering grid.
     progress(stage, done, total) reports 'fields' (orders solved) and 'tiles'. workers: processes
-    (default: the CPU count; 1 runs in this process); dask_address: a Dask scheduler instead."""
+    (default: the CPU count; 1 runs in this process); dask_address: a Dask scheduler instead.
+    sun_radius (radians, full reference only): a sun disc of that angular radius instead of a point
+    (Bruneton's demo: 0.00935/2), the average over the disc by Radon's 7-point rule (exact for
+    cubics in the offset; the fields are shared, the rays are traced 7 times)."""
     if orders is NOT_GIVEN and ozone is NOT_GIVEN and ground is NOT_GIVEN:
         origin, rays, to_sun, (w, h), _ = _view(project, pipeline, size)
         atm = atmosphere if atmosphere is not None else atmosphere_of(project)
@@ -206,10 +209,34 @@ def reference_image(project: m.Project, pipeline: str | None = None, size: tuple
     if not ground:
         atm = atm.without_ground()
     origin, rays, to_sun, (w, h), cam = _view(project, pipeline, size)
-    return full_reference(atm, origin, rays, to_sun, (w, h), orders=orders, samples=samples or 128,
-                          sun_samples=sun_samples or 64, progress=progress, workers=workers,
-                          dask_address=dask_address, resolution=resolution, tolerance=tolerance,
-                          use_cache=use_cache, tile_rays=tile_rays)
+    kw = dict(orders=orders, samples=samples or 128, sun_samples=sun_samples or 64, progress=progress,
+              workers=workers, dask_address=dask_address, resolution=resolution, tolerance=tolerance,
+              use_cache=use_cache, tile_rays=tile_rays)
+    if not sun_radius:
+        return full_reference(atm, origin, rays, to_sun, (w, h), **kw)
+    if not 0 < sun_radius < 0.1:
+        raise NauscatError(f"sun_radius must lie in (0, 0.1) radians; got {sun_radius!r}")
+    parts = [(wt, full_reference(atm, origin, rays, d, (w, h), **kw)) for wt, d in sun_disc(to_sun, sun_radius)]
+    mean = lambda name: sum(wt * getattr(p, name) for wt, p in parts)
+    first = parts[0][1]
+    return replace(first, radiance=mean("radiance"), uncertainty=mean("uncertainty"), single=mean("single"),
+                   multiple=mean("multiple"), seconds=sum(p.seconds for _, p in parts), from_cache=False)
+
+
+def sun_disc(to_sun, radius: float) -> list:
+    """(weight, unit direction) of Radon's 7-point rule over a uniform disc of angular radius `radius`
+    around to_sun: the centre (1/4) and six points at √(2/3) of the radius (1/8 each)."""
+    s = np.asarray(to_sun, dtype=float)
+    s = s / np.linalg.norm(s)
+    e1 = np.cross(s, [1.0, 0.0, 0.0] if abs(s[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(s, e1)
+    out = [(0.25, s)]
+    rho = math.tan(radius) * math.sqrt(2.0 / 3.0)
+    for k in range(6):
+        d = s + rho * (math.cos(k * math.pi / 3) * e1 + math.sin(k * math.pi / 3) * e2)
+        out.append((0.125, d / np.linalg.norm(d)))
+    return out
 
 
 def atmosphere_key(atm: Atmosphere) -> list:
