@@ -108,6 +108,8 @@ INTERNAL_FORMATS = ("R8", "R16", "R16F", "R32F", "R8I", "R16I", "R32I", "R8UI", 
                     "RGBA", "RGBA8", "RGBA16", "RGBA16F", "RGBA32F", "RGBA8I", "RGBA16I", "RGBA32I",
                     "RGBA8UI", "RGBA16UI", "RGBA32UI",
                     "DEPTH_COMPONENT16", "DEPTH_COMPONENT24", "DEPTH_COMPONENT32F", "DEPTH32F_STENCIL8")
+COLOUR_FORMATS = tuple(f for f in INTERNAL_FORMATS if not f.startswith("DEPTH"))
+DEPTH_FORMATS = tuple(f for f in INTERNAL_FORMATS if f.startswith("DEPTH"))
 TRANSFORM_ORDERS = ("T_R_S", "T_S_R", "R_T_S", "R_S_T", "S_R_T", "S_T_R")
 RUN_MODES = ("DONT_RUN", "RUN_ALWAYS", "SKIP_FIRST_FRAME", "RUN_ONCE", "RUN_EVEN", "RUN_ODD")
 

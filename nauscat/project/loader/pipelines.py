@@ -14,7 +14,7 @@ from ..registry import RUN_MODES
 from ..values import ValueProblem, parse_float
 from ..xmlread import Node
 from .context import Context, suggest, valid
-from .libraries import check_unique_units, load_buffer_binding, load_image_binding, load_texture_binding
+from .materials import check_unique_units, load_buffer_binding, load_image_binding, load_texture_binding
 
 SCRIPT_TAGS = ("preScript", "testScript", "postScript")
 
