@@ -52,7 +52,7 @@ def test_window_render_under_xvfb_matches_headless(tmp_path):
     assert r.returncode == 0, r.stderr
     a = np.asarray(Image.open(win)).astype(int)
     b = np.asarray(Image.open(head)).astype(int)
-    assert a.shape == b.shape == (64, 64, 4)
+    assert a.shape == b.shape == (64, 64, 3)  # render -o writes what a window shows: opaque RGB (e13ad22)
     assert np.abs(a - b).max() <= 1  # same driver, same shaders: the window shows the same image
 
 
