@@ -6,16 +6,15 @@ large models stay fast.
 """
 from __future__ import annotations
 
-import math
 import os
-import re
 
 from typing import Callable
 
 import numpy as np
 
-from ..errors import Diagnostic, LoadError, Location
+from ..errors import LoadError, Location
 from .mesh import Mesh, MtlMaterial, normalize, tangents
+from .mtl import Warn, column, fix_path, parse_mtl, read_text, rest_of, strip_comment
 
 DEFAULT_OBJ_MATERIAL = "DefaultOBJMaterial"  # Nau3D's name for faces before any usemtl
 
@@ -24,133 +23,6 @@ _IGNORED_OBJ = {"g", "group", "o", "s", "vp", "cstype", "deg", "bmat", "step", "
                 "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "mg", "bevel",
                 "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "ctech", "stech",
                 "call", "csh", "maplib", "usemap"}
-
-_TOKEN = re.compile(r"\S+")
-
-
-def _column(line: str, token_index: int) -> int:
-    """1-based column of the token_index-th whitespace-separated token of `line`."""
-    for k, m in enumerate(_TOKEN.finditer(line)):
-        if k == token_index:
-            return m.start() + 1
-    return 1
-
-
-def _fix_path(path: str) -> str:
-    """Absolute path, accepting Windows separators unless the literal name exists."""
-    if "\\" in path and not os.path.exists(path):
-        path = path.replace("\\", "/")
-    return os.path.abspath(path)
-
-
-def _read_text(path: str, what: str, reader: Callable[[str, str], bytes] | None = None) -> str:
-    """A model's text, read through `reader(path, what)` (nauscat.files: a regular file, bounded,
-    the project-folder rule) or, without one, as a regular file with the default bound."""
-    if reader is None:
-        from ..files import read_regular
-
-        def reader(p, w):
-            return read_regular(p, f"{w} file")
-    try:
-        return reader(path, what).decode("utf-8", errors="replace")
-    except LoadError:
-        raise
-    except (OSError, ValueError) as e:
-        reason = getattr(e, "strerror", None) or str(e)
-        raise LoadError(f"cannot read {what} file {path}: {reason}", Location(path_override=path)) from None
-
-
-def _strip_comment(line: str) -> str:
-    h = line.find("#")
-    return line if h < 0 else line[:h]
-
-
-def _rest(line: str, key: str) -> str:
-    """The text after the directive keyword, for names and paths that may hold spaces."""
-    stripped = line.strip()
-    return stripped[len(key):].strip()
-
-
-class _Warn:
-    def __init__(self, sink: list[str] | None):
-        self.sink = sink
-
-    def __call__(self, message: str, location: Location | None = None) -> None:
-        if self.sink is not None:
-            self.sink.append(str(Diagnostic("warning", message, location)))
-
-
-# --------------------------------------------------------------------------- MTL
-
-def load_mtl(path: str, warnings: list[str] | None = None) -> dict[str, MtlMaterial]:
-    """Parse one MTL file; raises LoadError if it is missing or has malformed numbers."""
-    path = _fix_path(path)
-    materials: dict[str, MtlMaterial] = {}
-    _parse_mtl(path, _read_text(path, "MTL"), materials, _Warn(warnings))
-    return materials
-
-
-def _parse_mtl(path: str, text: str, materials: dict[str, MtlMaterial], warn: _Warn) -> None:
-    folder = os.path.dirname(path)
-    current: MtlMaterial | None = None
-
-    def number(raw: str, tokens: list[str], k: int, lineno: int) -> float:
-        try:
-            value = float(tokens[k])
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value):
-            raise LoadError(f"bad number '{tokens[k]}' in '{tokens[0]}'",
-                            Location.at(path, lineno, _column(raw, k)))
-        return value
-
-    for lineno, raw in enumerate(text.split("\n"), 1):
-        tokens = _strip_comment(raw).split()
-        if not tokens:
-            continue
-        key = tokens[0].lower()  # exporters disagree on case (Kd vs kd)
-        if key == "newmtl":
-            name = _rest(_strip_comment(raw), tokens[0]) or "unnamed"
-            current = MtlMaterial(name, source=path)
-            materials[name] = current
-            continue
-        if current is None:
-            continue  # properties before any newmtl belong to nothing
-        if key in ("ka", "kd", "ks", "ke"):
-            first = 1
-            if len(tokens) > 1 and tokens[1].lower() == "spectral":
-                continue  # spectral curves need a .rfl file; keep the default colour
-            if len(tokens) > 1 and tokens[1].lower() == "xyz":
-                first = 2  # CIE XYZ: close enough to treat as RGB for a viewer
-            values = [number(raw, tokens, k, lineno) for k in range(first, min(len(tokens), first + 3))]
-            if len(values) == 1:
-                values *= 3  # a single value means grey
-            if len(values) != 3:
-                raise LoadError(f"'{tokens[0]}' needs 1 or 3 colour values",
-                                Location.at(path, lineno, _column(raw, 0)))
-            attr = {"ka": "ambient", "kd": "diffuse", "ks": "specular", "ke": "emission"}[key]
-            alpha = getattr(current, attr)[3]  # keep 'd' opacity already stored in diffuse
-            setattr(current, attr, (values[0], values[1], values[2], alpha))
-        elif key in ("ns", "d", "tr"):
-            if len(tokens) < 2:
-                raise LoadError(f"'{tokens[0]}' needs a value", Location.at(path, lineno, _column(raw, 0)))
-            value = number(raw, tokens, len(tokens) - 1, lineno)  # 'd -halo 0.5': value is last
-            if key == "ns":
-                current.shininess = value
-            else:
-                alpha = value if key == "d" else 1.0 - value
-                current.diffuse = (*current.diffuse[:3], alpha)
-        elif key == "map_kd":
-            body = _rest(_strip_comment(raw), tokens[0])
-            if not body:
-                continue
-            # Options (-o, -s, -bm ...) come first and the file name last; without
-            # options keep the whole remainder so names with spaces survive.
-            name = tokens[-1] if body.startswith("-") else body
-            name = name.replace("\\", "/")
-            current.diffuse_texture = os.path.abspath(os.path.join(folder, name))
-        # every other directive (illum, Ni, map_Ks, bump, ...) is not used by Nau3D materials
-
 
 # --------------------------------------------------------------------------- OBJ
 
@@ -173,8 +45,8 @@ def load_obj(path: str, unitize: bool = False, warnings: list[str] | None = None
     (missing MTL files, undefined materials, skipped directives) go to `warnings`. `reader(path,
     what)` reads the OBJ and its MTL files (what is "OBJ" or "MTL").
     """
-    path = _fix_path(path)
-    parser = _ObjParser(path, _read_text(path, "OBJ", reader), _Warn(warnings))
+    path = fix_path(path)
+    parser = _ObjParser(path, read_text(path, "OBJ", reader), Warn(warnings))
     parser.reader = reader
     parser.parse()
     meshes = parser.build()
@@ -184,7 +56,7 @@ def load_obj(path: str, unitize: bool = False, warnings: list[str] | None = None
 
 
 class _ObjParser:
-    def __init__(self, path: str, text: str, warn: _Warn):
+    def __init__(self, path: str, text: str, warn: Warn):
         self.path = path
         self.folder = os.path.dirname(path)
         self.lines = text.split("\n")
@@ -207,12 +79,11 @@ class _ObjParser:
 
     def error(self, message: str, lineno: int, token_index: int = 0) -> LoadError:
         line = self.lines[lineno - 1] if 0 < lineno <= len(self.lines) else ""
-        return LoadError(message, Location.at(self.path, lineno, _column(line, token_index)))
+        return LoadError(message, Location.at(self.path, lineno, column(line, token_index)))
 
     # ---- pass 1: text to flat lists
 
     def parse(self) -> None:
-        lines = self.lines
         v, vt, vn = self.v, self.vt, self.vn
         mat_ids: dict[str, int] = {}
         current = DEFAULT_OBJ_MATERIAL
@@ -220,21 +91,7 @@ class _ObjParser:
         unknown: dict[str, int] = {}
         skipped_short = 0
         skipped_elements = 0
-        i = 0
-        total = len(lines)
-        while i < total:
-            lineno = i + 1
-            line = lines[i]
-            i += 1
-            # A trailing backslash continues the statement on the next line.
-            while "\\" in line and line.rstrip().endswith("\\") and i < total:
-                line = line.rstrip()[:-1] + " " + lines[i]
-                i += 1
-            if "#" in line:
-                line = _strip_comment(line)
-            tokens = line.split()
-            if not tokens:
-                continue
+        for lineno, line, tokens in self._statements():
             key = tokens[0]
             try:
                 if key == "v":
@@ -262,10 +119,10 @@ class _ObjParser:
                     vn.append(float(tokens[2]))
                     vn.append(float(tokens[3]))
                 elif key == "usemtl":
-                    current = _rest(line, key) or DEFAULT_OBJ_MATERIAL
+                    current = rest_of(line, key) or DEFAULT_OBJ_MATERIAL
                     current_id = -1  # resolved on the first face, so unused names make no mesh
                 elif key == "mtllib":
-                    self._mtllib(_rest(line, key), lineno)
+                    self._mtllib(rest_of(line, key), lineno)
                 elif key in _IGNORED_OBJ:
                     pass
                 elif key in ("l", "p"):
@@ -275,6 +132,27 @@ class _ObjParser:
             except ValueError:
                 # Only float()/int() raise this: find the offending token for the column.
                 raise self._bad_number(tokens, lineno) from None
+        self._report(skipped_short, skipped_elements, unknown)
+
+    def _statements(self):
+        """(line number, line, tokens) of each statement, comments stripped; a trailing backslash
+        continues a statement on the next line."""
+        lines = self.lines
+        i, total = 0, len(lines)
+        while i < total:
+            lineno = i + 1
+            line = lines[i]
+            i += 1
+            while "\\" in line and line.rstrip().endswith("\\") and i < total:
+                line = line.rstrip()[:-1] + " " + lines[i]
+                i += 1
+            if "#" in line:
+                line = strip_comment(line)
+            tokens = line.split()
+            if tokens:
+                yield lineno, line, tokens
+
+    def _report(self, skipped_short: int, skipped_elements: int, unknown: dict[str, int]) -> None:
         if skipped_short:
             self.warn(f"skipped {skipped_short} face(s) with fewer than 3 vertices",
                       Location(path_override=self.path))
@@ -353,12 +231,12 @@ class _ObjParser:
                 continue
             self.loaded_mtl.add(full)
             try:
-                text = _read_text(full, "MTL", self.reader)
+                text = read_text(full, "MTL", self.reader)
             except LoadError:
                 self.warn(f"material library not found or unreadable: {full}",
-                          Location.at(self.path, lineno, _column(self.lines[lineno - 1], 1)))
+                          Location.at(self.path, lineno, column(self.lines[lineno - 1], 1)))
                 continue
-            _parse_mtl(full, text, self.materials, self.warn)
+            parse_mtl(full, text, self.materials, self.warn)
 
     # ---- pass 2: flat lists to meshes
 
