@@ -246,7 +246,7 @@ def run_config(name, config, size, frames, repeats, warmup, profile_frames):
             raw_img = raw.read()
         diff = int(np.abs(nau_img.astype(np.int16) - raw_img.astype(np.int16)).max())
         lit = int((np.abs(nau_img[..., :3].astype(int) - np.array(CLEAR[:3]) * 255).max(axis=2) > 2).sum())
-        diagnostics = [str(d) for d in project.diagnostics + rt.diagnostics]
+        diagnostics = [str(d) for d in (*project.diagnostics, *rt.diagnostics)]
         sys.stderr.write(f"[{name}] {len(config['objects'])} objects at {size[0]}x{size[1]}: max abs image "
                          f"difference nauscat vs raw = {diff} (covered pixels: {lit})\n")
         if diagnostics:

@@ -409,7 +409,7 @@ def test_renders_without_warnings(runtime_factory, scene, port, pipeline):
     project = nauscat.load(project_path(scene, port), defines=SMALL[port])
     rt = runtime_factory(project, size=(8, 8), pipeline=pipeline)
     rt.render(2)
-    assert not project.diagnostics and not rt.diagnostics, [str(d) for d in project.diagnostics + rt.diagnostics]
+    assert not project.diagnostics and not rt.diagnostics, [str(d) for d in (*project.diagnostics, *rt.diagnostics)]
 
 
 @pytest.mark.parametrize("port", PORTS)
