@@ -9,6 +9,7 @@ and 4.5× at −5° (measured on this grid)."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -125,3 +126,13 @@ def test_the_sun_disc_rule_is_radons_seven_points():
 def zenith_of(deg):
     t = math.radians(deg)
     return np.array([math.sin(t), 0.0, math.cos(t)])
+
+
+def test_a_sun_disc_radius_out_of_range_is_refused_with_the_valid_range():
+    import nauscat
+    from nauscat.errors import NauscatError
+    from nauscat.studies.reference import reference_image
+
+    project = nauscat.load(str(Path(__file__).resolve().parents[1] / "projects" / "sunrise" / "unity.xml"))
+    with pytest.raises(NauscatError, match=r"must lie in \(0, 0\.1\) radians.*got 3"):
+        reference_image(project, "rising", (4, 3), orders=1, sun_radius=3.0)

@@ -215,7 +215,8 @@ def reference_image(project: m.Project, pipeline: str | None = None, size: tuple
     if not sun_radius:
         return full_reference(atm, origin, rays, to_sun, (w, h), **kw)
     if not 0 < sun_radius < 0.1:
-        raise NauscatError(f"sun_radius must lie in (0, 0.1) radians; got {sun_radius!r}")
+        raise NauscatError(f"the sun disc's angular radius (--sun-disc, sun_radius=) must lie in (0, 0.1) radians "
+                           f"(Bruneton's demo: 0.004675); got {sun_radius!r}")
     parts = [(wt, full_reference(atm, origin, rays, d, (w, h), **kw)) for wt, d in sun_disc(to_sun, sun_radius)]
     mean = lambda name: sum(wt * getattr(p, name) for wt, p in parts)
     first = parts[0][1]
