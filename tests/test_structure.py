@@ -19,9 +19,9 @@ TABLES = {
 # what is still over the limits (being split, issue 21): each entry may only shrink or go
 STILL_TO_SPLIT = {
     "modules": {"physics/multiple.py"},
-    "functions": {"cli/commands.py cmd_render", "physics/multiple.py __init__",
+    "functions": {"physics/multiple.py __init__",
                   "physics/reference.py single_scattering_terms", "physics/truth.py radiance",
-                  "project/xmlread.py parse", "studies/bench.py run_config", "studies/charts.py charts"},
+                  "studies/bench.py run_config", "studies/charts.py charts"},
     "classes": set(),
 }
 

@@ -87,6 +87,18 @@ def cmd_plan(args, options) -> int:
     return EXIT_OK
 
 
+def attachment_named(project, name: str) -> str:
+    """The qualified render-target attachment --target names (short or qualified)."""
+    try:
+        found = project.find_attachment(name)
+    except KeyError as exc:
+        raise NauscatError(str(exc.args[0])) from None
+    if found is None:
+        raise NauscatError(f"--target '{name}' is not a render-target attachment; attachments: "
+                           f"{', '.join(project.attachments()) or '(none)'}")
+    return found
+
+
 def cmd_render(args, options) -> int:
     from ..files import write_png
     from ..images import to_display
@@ -108,16 +120,7 @@ def cmd_render(args, options) -> int:
         project, target = choice.project, target.with_pipeline(choice.pipeline)
     else:
         project = target.load(options)
-    keep = ()
-    if args.target:
-        try:
-            found = project.find_attachment(args.target)
-        except KeyError as exc:
-            raise NauscatError(str(exc.args[0])) from None
-        if found is None:
-            raise NauscatError(f"--target '{args.target}' is not a render-target attachment; attachments: "
-                               f"{', '.join(project.attachments()) or '(none)'}")
-        keep = (found,)
+    keep = (attachment_named(project, args.target),) if args.target else ()
     runtime = Runtime(project, size=args.size, backend="window" if args.window else "egl",
                       pipeline=target.pipeline, keep=keep, allow_scripts=options.allow_scripts,
                       glsl_compat=getattr(args, "glsl_compat", False))

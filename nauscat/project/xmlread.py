@@ -230,52 +230,11 @@ class _Tokenizer:
             if lt < 0:
                 break
             i = lt
-            if text.startswith("<!--", i):
-                end = text.find("-->", i + 4)
-                if end < 0:
-                    self.fail("comment opened here is never closed (missing '-->')", i)
-                i = end + 3
-            elif text.startswith("<![CDATA[", i):
-                end = text.find("]]>", i + 9)
-                if end < 0:
-                    self.fail("CDATA section opened here is never closed (missing ']]>')", i)
-                i = end + 3
-            elif text.startswith("<!", i):
-                if _DTD.match(text, i):
-                    self.fail("DTD and entity declarations are refused: nauscat never expands entities "
-                              "and never fetches external references", i)
-                end = text.find(">", i)
-                if end < 0:
-                    self.fail("declaration opened here is never closed (missing '>')", i)
-                i = end + 1
-            elif text.startswith("<?", i):
-                end = text.find("?>", i + 2)
-                if end < 0:
-                    end = text.find(">", i + 2)
-                    if end < 0:
-                        self.fail("processing instruction opened here is never closed (missing '?>')", i)
-                    i = end + 1
-                else:
-                    i = end + 2
+            if text.startswith("<!", i) or text.startswith("<?", i):
+                i = self._skip_markup(i)
             elif text.startswith("</", i):
-                m = _NAME.match(text, i + 2)
-                if not m:
-                    self.fail("expected an element name after '</'", i + 2)
-                name = m.group(0)
-                j = self._skip_ws(m.end())
-                if j >= n or text[j] != ">":
-                    self.fail(f"expected '>' to end the closing tag </{name}>", j)
-                for depth in range(len(stack) - 1, -1, -1):
-                    if stack[depth].tag == name:
-                        del stack[depth:]
-                        break
-                else:
-                    if root is not None and not stack:
-                        break  # text after the root element is ignored, as TinyXML does
-                    self.fail(f"closing tag </{name}> does not match any open element"
-                              + (f" (innermost open: <{stack[-1].tag}>)" if stack else ""), i)
-                i = j + 1
-                if root is not None and not stack:
+                i, done = self._close(i, stack, root)
+                if done:
                     break
             else:
                 if i + 1 >= n or not _NAME_START.match(text, i + 1):
@@ -298,6 +257,58 @@ class _Tokenizer:
             open_el = stack[-1]
             self.fail(f"element <{open_el.tag}> opened here is never closed (file truncated?)", open_el.offset)
         return root
+
+    def _skip_markup(self, i: int) -> int:
+        """Past a comment, CDATA section, declaration or processing instruction at `i` (a DTD or an
+        entity declaration is refused)."""
+        text = self.text
+        if text.startswith("<!--", i):
+            end = text.find("-->", i + 4)
+            if end < 0:
+                self.fail("comment opened here is never closed (missing '-->')", i)
+            return end + 3
+        elif text.startswith("<![CDATA[", i):
+            end = text.find("]]>", i + 9)
+            if end < 0:
+                self.fail("CDATA section opened here is never closed (missing ']]>')", i)
+            return end + 3
+        elif text.startswith("<!", i):
+            if _DTD.match(text, i):
+                self.fail("DTD and entity declarations are refused: nauscat never expands entities "
+                          "and never fetches external references", i)
+            end = text.find(">", i)
+            if end < 0:
+                self.fail("declaration opened here is never closed (missing '>')", i)
+            return end + 1
+        end = text.find("?>", i + 2)  # a processing instruction
+        if end < 0:
+            end = text.find(">", i + 2)
+            if end < 0:
+                self.fail("processing instruction opened here is never closed (missing '?>')", i)
+            return end + 1
+        return end + 2
+
+    def _close(self, i: int, stack: list[Node], root: Node | None) -> tuple[int, bool]:
+        """A closing tag at `i`: the open elements down to its own are closed. Returns (where parsing
+        goes on, whether the root element has ended)."""
+        text, n = self.text, self.n
+        m = _NAME.match(text, i + 2)
+        if not m:
+            self.fail("expected an element name after '</'", i + 2)
+        name = m.group(0)
+        j = self._skip_ws(m.end())
+        if j >= n or text[j] != ">":
+            self.fail(f"expected '>' to end the closing tag </{name}>", j)
+        for depth in range(len(stack) - 1, -1, -1):
+            if stack[depth].tag == name:
+                del stack[depth:]
+                break
+        else:
+            if root is not None and not stack:
+                return i, True  # text after the root element is ignored, as TinyXML does
+            self.fail(f"closing tag </{name}> does not match any open element"
+                      + (f" (innermost open: <{stack[-1].tag}>)" if stack else ""), i)
+        return j + 1, root is not None and not stack
 
     def _skip_ws(self, i: int) -> int:
         text, n = self.text, self.n
