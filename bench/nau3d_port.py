@@ -67,8 +67,8 @@ def log_errors(log: Path) -> list[str]:
     text = log.read_text(errors="replace") if log.exists() else ""
     lines = text.splitlines()
     bad = [lines[i + 1] for i, line in enumerate(lines[:-1]) if "Type: Error" in line and KNOWN not in lines[i + 1]]
-    return bad + [line for line in lines if "error" in line.lower() and "OpenGL Debug" not in line
-                  and "Type: Error" not in line]
+    return bad + [line for line in lines if ("error" in line.lower() and "OpenGL Debug" not in line
+                                             and "Type: Error" not in line) or "exited before the shot" in line]
 
 
 def one(project: str, pipeline: str, work: Path) -> dict:
