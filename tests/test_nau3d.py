@@ -23,7 +23,7 @@ PROJECTS = REPO / "projects"
 # files; the text counts below check three kinds independently of the XML walk)
 EXTENSIONS = {
     "demo/earth.xml": {"include": 1},
-    "earth-from-space/bruneton.xml": {"sweep": 67, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
+    "earth-from-space/bruneton.xml": {"sweep": 71, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
     "earth-from-space/fixed.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 6},
     "earth-from-space/gpugems-stars.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
     "earth-from-space/gpugems.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
@@ -32,7 +32,7 @@ EXTENSIONS = {
     "earth-from-space/reference.xml": {"sweep": 3, "size-output": 1, "include": 2},
     "earth-from-space/unity-perpixel.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 8},
     "earth-from-space/unity.xml": {"sweep": 11, "camera-side": 12, "size-output": 2, "include": 16},
-    "sunrise/bruneton.xml": {"sweep": 67, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
+    "sunrise/bruneton.xml": {"sweep": 71, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
     "sunrise/fixed.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 6},
     "sunrise/gpugems-stars.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
     "sunrise/gpugems.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
