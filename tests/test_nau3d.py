@@ -19,28 +19,29 @@ from nauscat.nau3d.export import export_nau3d
 REPO = Path(__file__).resolve().parents[1]
 PROJECTS = REPO / "projects"
 
-# every shipped project's nauscat extensions, by kind (measured once, each checked by hand against the
-# files; the text counts below check three kinds independently of the XML walk)
+# every shipped project's nauscat extensions of the kinds the text cannot count, by kind (measured once,
+# each checked by hand against the files); sweep=, cameraOutside=/Inside= and size="output" are counted in
+# the files' text by the test itself
 EXTENSIONS = {
     "demo/earth.xml": {"include": 1},
-    "earth-from-space/bruneton.xml": {"sweep": 71, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
-    "earth-from-space/fixed.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 6},
-    "earth-from-space/gpugems-stars.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
-    "earth-from-space/gpugems.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
-    "earth-from-space/hillaire.xml": {"sweep": 35, "camera-side": 18, "size-output": 2, "include": 13},
-    "earth-from-space/nau.xml": {"sweep": 10, "size-output": 2, "include": 6},
-    "earth-from-space/reference.xml": {"sweep": 3, "size-output": 1, "include": 2},
-    "earth-from-space/unity-perpixel.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 8},
-    "earth-from-space/unity.xml": {"sweep": 11, "camera-side": 12, "size-output": 2, "include": 16},
-    "sunrise/bruneton.xml": {"sweep": 71, "camera-side": 15, "height-one": 1, "size-output": 2, "include": 31},
-    "sunrise/fixed.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 6},
-    "sunrise/gpugems-stars.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
-    "sunrise/gpugems.xml": {"sweep": 10, "camera-side": 18, "size-output": 3, "include": 13},
-    "sunrise/hillaire.xml": {"sweep": 35, "camera-side": 18, "size-output": 2, "include": 13},
-    "sunrise/reference.xml": {"sweep": 3, "size-output": 1, "include": 2},
-    "sunrise/unity-perpixel.xml": {"sweep": 3, "camera-side": 12, "size-output": 2, "include": 8},
-    "sunrise/unity-r10.xml": {"sweep": 11, "camera-side": 12, "size-output": 2, "include": 16},
-    "sunrise/unity.xml": {"sweep": 11, "camera-side": 12, "size-output": 2, "include": 16},
+    "earth-from-space/bruneton.xml": {"height-one": 1, "include": 31},
+    "earth-from-space/fixed.xml": {"include": 6},
+    "earth-from-space/gpugems-stars.xml": {"include": 13},
+    "earth-from-space/gpugems.xml": {"include": 13},
+    "earth-from-space/hillaire.xml": {"include": 13},
+    "earth-from-space/nau.xml": {"include": 6},
+    "earth-from-space/reference.xml": {"include": 2},
+    "earth-from-space/unity-perpixel.xml": {"include": 8},
+    "earth-from-space/unity.xml": {"include": 16},
+    "sunrise/bruneton.xml": {"height-one": 1, "include": 31},
+    "sunrise/fixed.xml": {"include": 6},
+    "sunrise/gpugems-stars.xml": {"include": 13},
+    "sunrise/gpugems.xml": {"include": 13},
+    "sunrise/hillaire.xml": {"include": 13},
+    "sunrise/reference.xml": {"include": 2},
+    "sunrise/unity-perpixel.xml": {"include": 8},
+    "sunrise/unity-r10.xml": {"include": 16},
+    "sunrise/unity.xml": {"include": 16},
 }
 
 
@@ -52,14 +53,13 @@ def test_every_shipped_project_is_listed():
 def test_validate_nau3d_lists_exactly_the_projects_extensions(name):
     project = nauscat.load(str(PROJECTS / name))
     found = find_constructs(project)
-    assert dict(collections.Counter(c.kind for c in found)) == EXTENSIONS[name]
-    # three kinds counted in the text itself, apart from the XML walk
     xml = (PROJECTS / name).read_text()
     mlibs = "".join(Path(lib.path).read_text() for lib in project.libraries.values() if lib.path.startswith(str(PROJECTS)))
-    counts = collections.Counter(c.kind for c in found)
-    assert counts["sweep"] == len(re.findall(r"\bsweep(?:Group)?=", xml))
-    assert counts["camera-side"] == len(re.findall(r"\bcamera(?:Outside|Inside)=", xml))
-    assert counts["size-output"] == len(re.findall(r'\bsize="output"', mlibs))
+    texts = {"sweep": len(re.findall(r"\bsweep(?:Group)?=", xml)),
+             "camera-side": len(re.findall(r"\bcamera(?:Outside|Inside)=", xml)),
+             "size-output": len(re.findall(r'\bsize="output"', mlibs))}
+    expected = {**EXTENSIONS[name], **{k: n for k, n in texts.items() if n}}
+    assert dict(collections.Counter(c.kind for c in found)) == expected
     for c in found:  # each located where it is written
         line = Path(c.location.path).read_text().splitlines()[c.location.line_col[0] - 1]
         assert line[c.location.line_col[1] - 1:].startswith(
@@ -117,7 +117,8 @@ def test_the_export_has_no_extension_left_and_renders_the_same(runtime_factory, 
             assert not rt.follows_output and rt.size == (64, 64)
             assert rt.depth is None or rt.depth.internal_format == "DEPTH_COMPONENT32F"
     assert not any(re.search(r"^\s*#\s*include", f.read_text(), re.M) for f in (tmp_path / "out" / "shaders").iterdir())
-    assert sum("<SIZE" in n.message for n in notes) == EXTENSIONS[name]["size-output"]
+    assert sum("<SIZE" in n.message for n in notes) == sum(rt.follows_output for lib in project.libraries.values()
+                                                            for rt in lib.render_targets.values())
     original = _render(runtime_factory, PROJECTS / name, pipeline)
     again = _render(runtime_factory, Path(target), pipeline)
     assert np.array_equal(original, again)
