@@ -19,9 +19,8 @@ TABLES = {
 # what is still over the limits (being split, issue 21): each entry may only shrink or go
 STILL_TO_SPLIT = {
     "modules": {"physics/multiple.py"},
-    "functions": {"physics/multiple.py __init__",
-                  "physics/reference.py single_scattering_terms", "physics/truth.py radiance",
-                  "studies/bench.py run_config", "studies/charts.py charts"},
+    "functions": {"physics/multiple.py __init__", "physics/reference.py single_scattering_terms",
+                  "physics/truth.py radiance"},
     "classes": set(),
 }
 

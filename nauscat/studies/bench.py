@@ -218,6 +218,27 @@ def _region_errors(port, region, refs: dict, mask, exposure, representable) -> d
     return out
 
 
+def time_frames(rt, frames: int, warmup: int) -> tuple[float, list[float]]:
+    """(the first frame's seconds, after compiling; each of `frames` frames' seconds after `warmup`
+    more), every one between two ctx.finish()."""
+    ctx = rt.ctx
+    rt.prepare()
+    ctx.finish()
+    t0 = time.perf_counter()
+    rt.render(1)
+    ctx.finish()
+    first = time.perf_counter() - t0
+    rt.render(warmup)
+    times = []
+    for _ in range(frames):
+        ctx.finish()
+        t0 = time.perf_counter()
+        rt.render(1)
+        ctx.finish()
+        times.append(time.perf_counter() - t0)
+    return first, times
+
+
 def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
                options: LoadOptions = LoadOptions(), time_precompute: bool = True) -> dict:
     """Render and time one configuration in this process (on the process's GL context), measure its
@@ -238,20 +259,7 @@ def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
         if "fGroundTexture" in rt.renderer_values:
             rt.renderer_values["fGroundTexture"] = 0.0  # a uniform albedo, as the reference's ground
         ctx = rt.ctx
-        rt.prepare()
-        ctx.finish()
-        t0 = time.perf_counter()
-        rt.render(1)
-        ctx.finish()
-        first = time.perf_counter() - t0
-        rt.render(warmup)
-        times = []
-        for _ in range(frames):
-            ctx.finish()
-            t0 = time.perf_counter()
-            rt.render(1)
-            ctx.finish()
-            times.append(time.perf_counter() - t0)
+        first, times = time_frames(rt, frames, warmup)
         precompute, per_pass = precompute_time(rt, PRECOMPUTE_REPEATS if time_precompute else 0)
         rt.render(1)
         out = {"sky": rt.read("sky")}

@@ -79,32 +79,7 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
     for row, key in zip(axes, keys):
         rows = groups(results)[key]
         for ax, against in zip(row, ("truth", "single")):
-            error = f"sky_{against}_rel_rmse"
-            pts = [r for r in rows if r.get(error) is not None]
-            for method, colour in colours.items():
-                mine = [r for r in pts if r["method"] == method]
-                if not mine:
-                    continue
-                ys = [max(r[error], 1e-5) for r in mine]
-                ax.scatter([r["amortised_ms"] for r in mine], ys, c=colour, label=method, s=26, zorder=3)
-                for r, y in zip(mine, ys):  # the precomputation: from the bare frame to the amortised cost
-                    if r["precompute_ms"] > 0:
-                        ax.plot([r["ms_median"], r["amortised_ms"]], [y, y], color=colour, lw=0.8, alpha=0.6)
-            front = pareto_front(pts, error)
-            _number_front(ax, front, error)
-            ax.step([r["amortised_ms"] for r in front], [max(r[error], 1e-5) for r in front], where="post",
-                    color="k", lw=1.2, label="Pareto front", zorder=2)
-            base = next((r for r in rows if is_baseline(r)), None)
-            if base is not None:
-                ax.axvline(base["ms_median"], color="#d62728", ls="--", lw=0.8, label=f"baseline ({base['label']})")
-            ax.axhline(0.01, color="#888", ls=":", lw=1)
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_xlabel(f"ms per frame + precompute / {AMORTISE_FRAMES} (median; bars: the precompute's share)")
-            ax.set_ylabel(f"sky relative RMSE against {'the truth' if against == 'truth' else 'single scattering'}")
-            ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: against {against}")
-            ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize=7)
+            _time_panel(ax, key, rows, against, colours)
     fig.tight_layout()
     out["chart_time"] = os.path.join(folder, "error_vs_time.png")
     fig.savefig(out["chart_time"], dpi=80)
@@ -116,35 +91,70 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
     for row, key in zip(axes, keys):
         rows = groups(results)[key]
         for ax, region in zip(row, REGIONS):
-            unsplit = sorted({r["method"] for r in rows if r.get("model_reference") == "truth"
-                              and r.get(f"{region}_numerical_rel_rmse") is not None})
-            for method, colour in colours.items():
-                # a method whose model the reference takes as the truth's (every order: Hillaire's
-                # approximation) has no model error of its own to show: left out, named below
-                mine = [r for r in rows if r["method"] == method and r.get(f"{region}_numerical_rel_rmse") is not None
-                        and r.get(f"{region}_model_rel_rmse") is not None and r.get("model_reference") != "truth"]
-                if mine:
-                    ax.scatter([max(r[f"{region}_numerical_rel_rmse"], 1e-5) for r in mine],
-                               [max(r[f"{region}_model_rel_rmse"], 1e-5) for r in mine], c=colour, label=method, s=24)
-            ax.plot([1e-5, 10], [1e-5, 10], color="#aaa", lw=0.8, ls="--")
-            ax.axvline(0.01, color="#888", ls=":", lw=1)
-            ax.axhline(0.01, color="#888", ls=":", lw=1)
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_xlabel(f"numerical error: the port against the model it computes ({region}, rel. RMSE)")
-            ax.set_ylabel("model error: that model against the truth")
-            ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: the {region}")
-            ax.grid(True, which="both", alpha=0.3)
-            if unsplit:
-                ax.text(0.02, 0.98, f"not split: {', '.join(unsplit)} (their model is every order, which the "
-                        "reference computes as the truth: all their error shows as numerical, in error_vs_time.png)",
-                        transform=ax.transAxes, ha="left", va="top", fontsize=6.5, color="#555", wrap=True)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=7, loc="lower right")
-            else:
-                ax.text(0.5, 0.5, f"no {region} measured", transform=ax.transAxes, ha="center", color="#999")
+            _split_panel(ax, key, rows, region, colours)
     fig.tight_layout()
     out["chart_split"] = os.path.join(folder, "error_split.png")
     fig.savefig(out["chart_split"], dpi=80)
     plt.close(fig)
     return out
+
+
+def _time_panel(ax, key: tuple, rows: list[dict], against: str, colours: dict) -> None:
+    """Error against time for one view, against the truth or single scattering, with its Pareto front."""
+    error = f"sky_{against}_rel_rmse"
+    pts = [r for r in rows if r.get(error) is not None]
+    for method, colour in colours.items():
+        mine = [r for r in pts if r["method"] == method]
+        if not mine:
+            continue
+        ys = [max(r[error], 1e-5) for r in mine]
+        ax.scatter([r["amortised_ms"] for r in mine], ys, c=colour, label=method, s=26, zorder=3)
+        for r, y in zip(mine, ys):  # the precomputation: from the bare frame to the amortised cost
+            if r["precompute_ms"] > 0:
+                ax.plot([r["ms_median"], r["amortised_ms"]], [y, y], color=colour, lw=0.8, alpha=0.6)
+    front = pareto_front(pts, error)
+    _number_front(ax, front, error)
+    ax.step([r["amortised_ms"] for r in front], [max(r[error], 1e-5) for r in front], where="post",
+            color="k", lw=1.2, label="Pareto front", zorder=2)
+    base = next((r for r in rows if is_baseline(r)), None)
+    if base is not None:
+        ax.axvline(base["ms_median"], color="#d62728", ls="--", lw=0.8, label=f"baseline ({base['label']})")
+    ax.axhline(0.01, color="#888", ls=":", lw=1)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"ms per frame + precompute / {AMORTISE_FRAMES} (median; bars: the precompute's share)")
+    ax.set_ylabel(f"sky relative RMSE against {'the truth' if against == 'truth' else 'single scattering'}")
+    ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: against {against}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def _split_panel(ax, key: tuple, rows: list[dict], region: str, colours: dict) -> None:
+    """Numerical against model error for one view and region."""
+    unsplit = sorted({r["method"] for r in rows if r.get("model_reference") == "truth"
+                      and r.get(f"{region}_numerical_rel_rmse") is not None})
+    for method, colour in colours.items():
+        # a method whose model the reference takes as the truth's (every order: Hillaire's
+        # approximation) has no model error of its own to show: left out, named below
+        mine = [r for r in rows if r["method"] == method and r.get(f"{region}_numerical_rel_rmse") is not None
+                and r.get(f"{region}_model_rel_rmse") is not None and r.get("model_reference") != "truth"]
+        if mine:
+            ax.scatter([max(r[f"{region}_numerical_rel_rmse"], 1e-5) for r in mine],
+                       [max(r[f"{region}_model_rel_rmse"], 1e-5) for r in mine], c=colour, label=method, s=24)
+    ax.plot([1e-5, 10], [1e-5, 10], color="#aaa", lw=0.8, ls="--")
+    ax.axvline(0.01, color="#888", ls=":", lw=1)
+    ax.axhline(0.01, color="#888", ls=":", lw=1)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"numerical error: the port against the model it computes ({region}, rel. RMSE)")
+    ax.set_ylabel("model error: that model against the truth")
+    ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: the {region}")
+    ax.grid(True, which="both", alpha=0.3)
+    if unsplit:
+        ax.text(0.02, 0.98, f"not split: {', '.join(unsplit)} (their model is every order, which the "
+                "reference computes as the truth: all their error shows as numerical, in error_vs_time.png)",
+                transform=ax.transAxes, ha="left", va="top", fontsize=6.5, color="#555", wrap=True)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="lower right")
+    else:
+        ax.text(0.5, 0.5, f"no {region} measured", transform=ax.transAxes, ha="center", color="#999")
