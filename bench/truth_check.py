@@ -152,7 +152,8 @@ def _port_distance(project, pipeline, size, truth_img, full_img, sky):
     """Relative distance of the Unity port's sky pass (tone map undone) from the truth, on sky pixels
     the port can represent (not saturated, 2 px from the limb)."""
     from nauscat.render.execution.runtime import Runtime
-    from nauscat.studies.bench import _erode, linear_sky
+    from nauscat.captures import erode
+    from nauscat.studies.bench import linear_sky
     from nauscat.studies.reference import exposure_of
 
     rt = Runtime(project, size=(size, size), pipeline=pipeline)
@@ -164,7 +165,7 @@ def _port_distance(project, pipeline, size, truth_img, full_img, sky):
     renderer = "llvmpipe"
     exposure = exposure_of(project)
     lin = linear_sky("per-vertex", raw, exposure)
-    keep = _erode(sky, 2) & (raw[..., :3].max(axis=2) < 0.995)
+    keep = erode(sky, 2) & (raw[..., :3].max(axis=2) < 0.995)
     out = {}
     for name, img in (("truth", truth_img), ("truth_with_ozone_and_ground", full_img)):
         ref = img.radiance[keep]
