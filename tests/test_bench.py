@@ -223,3 +223,14 @@ def test_sweep_on_a_local_dask_cluster():
         results = bench.run_sweep(configs, frames=2, warmup=1, dask_address=cluster.scheduler_address,
                                   progress=False, quick=True)
     assert [r["method"] for r in results] == ["unity-r10"] and np.isfinite(results[0]["rel_rmse"])
+
+
+def test_precompute_is_keyed_by_what_it_depends_on():
+    """Bruneton's precomputation is timed once for the configurations that share it: a tessellation
+    leaves it unchanged, a LUT size does not; O'Neil's port has none."""
+    path = str(SUNRISE / "bruneton.xml")
+    key = {n: bench.precompute_key(nauscat.load(path, defines=d), "rising", (64, 64))
+           for n, d in (("own", {}), ("mesh", {"EARTH_SLICES": 48.0, "EARTH_STACKS": 32.0}),
+                        ("lut", {"TRANSMITTANCE_WIDTH": 64.0, "TRANSMITTANCE_HEIGHT": 16.0}))}
+    assert key["own"] == key["mesh"] != key["lut"] and key["own"] is not None
+    assert bench.precompute_key(nauscat.load(str(SUNRISE / "unity-r10.xml")), "rising", (64, 64)) is None

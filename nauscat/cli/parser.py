@@ -164,7 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--error-budget", type=_finite, nargs="?", const=1.0, metavar="STEPS",
                    help="render the cheapest configuration (a method of the project's scene folder, its model "
                         "levels and declared tunables) whose error after tone mapping stays within STEPS 8-bit steps "
-                        "of the physical reference (default 1), and say why; measured once, cached")
+                        "of the physical reference (default 1), and say why; measured once, cached (the first "
+                        "time several minutes on two cores; with --budget-sweep quick at 32x32 a few)")
     r.add_argument("--budget-sweep", choices=["quick", "full"], default="full",
                    help="how many configurations --error-budget measures (default full)")
 
@@ -213,7 +214,9 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--own-cameras", action="store_true", help="do not give B the camera values of A")
 
     ref = command("reference", "the physical reference image of a project's view (numpy, no GL): every "
-                               "scattering order, ozone and the ground, with error bars")
+                               "scattering order, ozone and the ground, with error bars (typically 5-20 s at "
+                               "64x48 on two cores the first time for an atmosphere, whose multiple-scattering "
+                               "fields are then cached; --orders 1 in about a second)")
     _project(ref, "the project whose camera, sun and atmosphere to use")
     ref.add_argument("--timeout", type=_seconds, metavar="SECONDS", help="end the run if it takes longer")
     ref.add_argument("-o", "--output", required=True,
@@ -251,7 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--sizes", type=_sizes, dest="sizes", metavar="N,N,...",
                    help="square image sizes, e.g. 128,512,1024: the charts and front.md show each")
     b.add_argument("--quick", action="store_true",
-                   help="a small sweep (each axis's first, middle and last value, 64x64, 3 frames; about a minute)")
+                   help="a small sweep: each method as written and each axis at its cheap end (its sweep's first "
+                        "value), 64x64, 5 frames, the precomputation timed in the first frame")
     b.add_argument("-o", "--output", required=True, help="folder for results.csv/json, front.md and the charts "
                                                          "(replaced when complete)")
     b.add_argument("--workers", type=_positive, help="processes (default: one per core; llvmpipe threads split)")

@@ -27,7 +27,7 @@ from .rows import AMORTISE_FRAMES, BASELINE, REGIONS, groups, is_baseline, paret
 
 REPO_PROJECTS = projects_folder()
 FULL = {"sizes": ((128, 128),), "frames": 20, "warmup": 3, "quick": False}
-QUICK = {"sizes": ((64, 64),), "frames": 5, "warmup": 2, "quick": True}
+QUICK = {"sizes": ((64, 64),), "frames": 5, "warmup": 1, "quick": True}
 PRECOMPUTE_REPEATS = 1  # the RUN_ONCE passes are timed once per distinct precomputation (precompute_key)
 AGAINST = ("truth", "single", "numerical", "model")
 
@@ -218,34 +218,15 @@ def _region_errors(port, region, refs: dict, mask, exposure, representable) -> d
     return out
 
 
-def time_frames(rt, frames: int, warmup: int) -> tuple[float, list[float]]:
-    """(the first frame's seconds, after compiling; each of `frames` frames' seconds after `warmup`
-    more), every one between two ctx.finish()."""
-    ctx = rt.ctx
-    rt.prepare()
-    ctx.finish()
-    t0 = time.perf_counter()
-    rt.render(1)
-    ctx.finish()
-    first = time.perf_counter() - t0
-    rt.render(warmup)
-    times = []
-    for _ in range(frames):
-        ctx.finish()
-        t0 = time.perf_counter()
-        rt.render(1)
-        ctx.finish()
-        times.append(time.perf_counter() - t0)
-    return first, times
-
-
 def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
-               options: LoadOptions = LoadOptions(), time_precompute: bool = True) -> dict:
+               options: LoadOptions = LoadOptions(), time_precompute: str = "rerun") -> dict:
     """Render and time one configuration in this process (on the process's GL context), measure its
-    errors. Without `time_precompute` its RUN_ONCE passes are not timed again (another configuration
-    with the same precomputation times them: run_sweep copies its figures)."""
-    from .common import worker_context
+    errors. `time_precompute`: "rerun" times the RUN_ONCE passes re-run on the warm runtime; "first"
+    takes their times in the first frame (the quick sweep: an upper bound, with the shaders' first
+    use); "none" leaves them (another configuration with the same precomputation times them:
+    run_sweep copies its figures)."""
     from ..render.execution.runtime import Runtime
+    from .common import worker_context
     from .reference import exposure_of
 
     project = options.load(config.project, config.defines(), only_defined=True)
@@ -256,19 +237,10 @@ def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
     rt = Runtime(project, size=config.size, pipeline=config.pipeline, allow_scripts=options.allow_scripts,
                  ctx=worker_context())
     try:
-        if "fGroundTexture" in rt.renderer_values:
-            rt.renderer_values["fGroundTexture"] = 0.0  # a uniform albedo, as the reference's ground
-        ctx = rt.ctx
-        first, times = time_frames(rt, frames, warmup)
-        precompute, per_pass = precompute_time(rt, PRECOMPUTE_REPEATS if time_precompute else 0)
-        rt.render(1)
-        out = {"sky": rt.read("sky")}
-        targets = {t.split("::")[-1] for t in rt.targets()}
-        if ground_tm is not None and "ground" in targets:
-            out["ground"] = rt.read("ground")
-        renderer = ctx.info["GL_RENDERER"]
+        timing, out = _time_frames(rt, frames, warmup, time_precompute, ground_tm is not None)
     finally:
         rt.release()
+    times, precompute, per_pass, first, renderer = timing
     nonfinite = {k: int((~np.isfinite(v)).sum()) for k, v in out.items() if v.dtype.kind == "f"}
     truth = truths.load(refs.truth)
     arrays = {"truth": truth["radiance"], "single": truths.load(refs.single)["radiance"],
@@ -296,6 +268,41 @@ def run_config(config: Config, refs: truths.Refs, frames: int, warmup: int,
             # the headline numbers: the sky against the truth, and the worst 8-bit step of what was measured
             "rel_rmse": errors.get("sky_truth_rel_rmse"),
             "max_8bit_step": max((s for s in steps if s is not None), default=None)}
+
+
+def _time_frames(rt, frames: int, warmup: int, time_precompute: str, ground: bool):
+    """The first frame, `frames` timed frames after `warmup`, the precomputation (timed again when
+    asked), and the sky and ground targets read after one more frame."""
+    if "fGroundTexture" in rt.renderer_values:
+        rt.renderer_values["fGroundTexture"] = 0.0  # a uniform albedo, as the reference's ground
+    ctx = rt.ctx
+    rt.prepare()
+    ctx.finish()
+    first_passes: dict[str, float] = {}
+    t0 = time.perf_counter()
+    rt.render(1, observer=(lambda p, s: first_passes.__setitem__(p.name, s)) if time_precompute == "first" else None)
+    ctx.finish()
+    first = time.perf_counter() - t0
+    rt.render(warmup)
+    times = []
+    for _ in range(frames):
+        ctx.finish()
+        t0 = time.perf_counter()
+        rt.render(1)
+        ctx.finish()
+        times.append(time.perf_counter() - t0)
+    if time_precompute == "first":
+        once = {p.name for pr in rt.sequence for p in pr.pipeline.passes if p.mode == "RUN_ONCE"}
+        per_pass = {n: s for n, s in first_passes.items() if n in once}
+        precompute = sum(per_pass.values())
+    else:
+        precompute, per_pass = precompute_time(rt, PRECOMPUTE_REPEATS if time_precompute == "rerun" else 0)
+    rt.render(1)
+    out = {"sky": rt.read("sky")}
+    targets = {t.split("::")[-1] for t in rt.targets()}
+    if ground and "ground" in targets:
+        out["ground"] = rt.read("ground")
+    return (times, precompute, per_pass, first, ctx.info["GL_RENDERER"]), out
 
 
 # ----------------------------------------------------------------------------------- the sweep
@@ -336,7 +343,8 @@ def run_sweep(configs: list[Config], frames: int, warmup: int, workers: int | No
         keys = keys if keys is not None else [None] * len(configs)
         first = {}
         timed = [keys[i] is None or first.setdefault(keys[i], i) == i for i in range(len(configs))]
-        jobs = [(c, r, frames, warmup, options, t) for c, r, t in zip(configs, refs, timed)]
+        how = "first" if quick else "rerun"
+        jobs = [(c, r, frames, warmup, options, how if t else "none") for c, r, t in zip(configs, refs, timed)]
         bar.stage("render")
         bar.add(len(jobs))
         results = _measure_all(jobs, workers, dask_address, bar)

@@ -165,12 +165,14 @@ def own_setting(project: m.Project) -> dict[str, float]:
 
 
 def axes(project: m.Project, quick: bool = False) -> dict[str, list[dict[str, float]]]:
-    """The settings of each axis (its constants' values, together). `quick` keeps the first, middle
-    and last of each sweep and the project's own setting."""
+    """The settings of each axis (its constants' values, together). `quick` keeps the first of each
+    sweep (its cheap end, as the sweeps are written: fewer samples, smaller tables, single scattering,
+    a coarser mesh) and the project's own setting: whether something cheaper than the method as
+    written is still good enough."""
     out = {}
     for key, members in groups(project).items():
         n = len(members[0].values)
-        indices = list(range(n)) if not quick else sorted({0, n // 2, n - 1})
+        indices = list(range(n)) if not quick else [0]
         settings = [{t.name: t.values[i] for t in members} for i in indices]
         own = {t.name: float(project.constants[t.name]) for t in members}
         if quick and own not in settings:
