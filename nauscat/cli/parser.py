@@ -243,8 +243,9 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--dask", metavar="SCHEDULER_ADDRESS", help="run the tiles on a Dask cluster")
     ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
 
-    b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes (typically "
-                         "1 min with --quick, 10-20 min in full on two cores)")
+    b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes (--quick: "
+                         "about 90 s of CPU time with nothing cached, some 45-60 s on two idle cores; the full "
+                         "sweep 10-20 min)")
     b.add_argument("--scene", default="all", metavar="SCENE",
                    help="which scene folder's sky-filling view to measure: a folder of --projects whose methods "
                         "declare a RENDERER sBenchView (default all of them)")
@@ -264,9 +265,9 @@ def build_parser() -> argparse.ArgumentParser:
     _loading(b, "of every method that defines it")
     _running(b)
 
-    st = command("stability", "sweep where the methods fail: maps of error and NaN/Inf (typically 30 s with "
-                              "--quick, 3-5 min in full on two cores)")
-    st.add_argument("--quick", action="store_true", help="fewer points, 24x24 (about 30 s)")
+    st = command("stability", "sweep where the methods fail: maps of error and NaN/Inf (--quick: about 40 s of "
+                              "CPU time, some 20-25 s on two idle cores; the full sweep 3-5 min)")
+    st.add_argument("--quick", action="store_true", help="fewer points (145), 24x24")
     _scenes_folder(st)
     st.add_argument("-o", "--output", required=True, help="folder for stability.json and the maps (replaced when "
                                                           "complete)")

@@ -61,9 +61,27 @@ def configurations(project, pipeline: str, size, quick: bool = False) -> list[Co
     path = str(Path(project.path).resolve())
     method = Path(project.path).stem
     base = bool(project.user_values.get("RENDERER", {}).get("bBaseline", False))
+    settings = M.settings(project, quick, limit=8 if quick else M.PRODUCT_LIMIT)
+    if base:  # the baseline every time is given against is measured in every sweep, the quick one too
+        baseline = baseline_setting(project)
+        if all(d != baseline for _, d in settings):
+            settings.append(("baseline", baseline))
     return [Config(path, pipeline, method, tuple(size), tuple(sorted(defines.items())),
                    M.label(method, defines, project), axis, base)
-            for axis, defines in M.settings(project, quick, limit=8 if quick else M.PRODUCT_LIMIT)]
+            for axis, defines in settings]
+
+
+def baseline_setting(project) -> dict[str, float]:
+    """The method's own setting with BASELINE's values, each axis at the setting of its sweep that has
+    them (a group's other members follow: 96 slices come with their stacks)."""
+    out = M.own_setting(project)
+    for settings in M.axes(project).values():
+        for setting in settings:
+            named = [k for k in setting if k in BASELINE]
+            if named and all(setting[k] == BASELINE[k] for k in named):
+                out.update(setting)
+                break
+    return out
 
 
 def scenes(projects: str | None = None) -> dict[str, str]:
