@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 from ..errors import NauscatError
-from ..project.loader import split_pipeline
+from ..project.options import Target
 from . import report
 from .diff import Comparison, Mapping, Tolerance, compare_captures
 
@@ -135,7 +135,8 @@ def resolve(source, size=None, frames: int = 1, ctx=None, camera_overrides=None,
     if isinstance(source, Project):
         project, label = source, source.path + (f"#{pipeline}" if pipeline else "")
     else:
-        path, pipeline = split_pipeline(str(source))
+        target = Target.parse(str(source))
+        path, pipeline = target.path, target.pipeline
         if os.path.isdir(path):
             return load_capture(path, budget), path, None
         if path.endswith(".npy") and os.path.isfile(path):
