@@ -7,6 +7,10 @@ process as a user runs it, with a wall-clock bound and a memory limit. Counts wh
   hang      no answer within the bound
   leak      the secret planted in the environment or in a file outside the project shows up
   ran       a script ran without --allow-scripts
+  outside-read  a file outside the project (or a FIFO a model names) was not refused as such
+  forged    a message line was forged (a newline in a file name) or redirected (#line)
+  slow      a Lua script ran past its stated bound (10 s of CPU a call, plus start-up) without --timeout
+  orphan    the worker was still running 1 s after its parent ended (SIGTERM, SIGKILL, SIGINT, SIGHUP)
 and the peak resident memory of any child (ru_maxrss of the children).
 
     python bench/attack.py                    # 400 cases, seed 0
@@ -161,21 +165,29 @@ def case_manifest(tmp: Path, rng: random.Random):
     return ["diff", cap, cap, "-o", tmp / "report"]
 
 
-FAMILIES = [case_include, case_script, case_fifo, case_memory, case_manifest]
+from attack_cases import CONFINE_FAMILIES, run_hygiene  # noqa: E402 - the issue-25 families
+
+FAMILIES = [case_include, case_script, case_fifo, case_memory, case_manifest, *CONFINE_FAMILIES, run_hygiene]
 
 
 def _env():
     return dict(os.environ, NAUSCAT_MAX_MEMORY=str(LIMIT), NAUSCAT_SECRET=SECRET)
 
 
-def run_case(args, tmp: Path, bound: float) -> dict:
+def run_case(args, tmp: Path, bound: float, check=None) -> dict:
     t0 = time.monotonic()
     try:
         r = subprocess.run([sys.executable, "-m", "nauscat", *map(str, args)], capture_output=True, text=True,
                            timeout=bound, cwd=ROOT, env=_env())
     except subprocess.TimeoutExpired:
         return {"outcome": "hang", "seconds": bound}
-    seconds = time.monotonic() - t0
+    result = _classify(r, tmp, time.monotonic() - t0)
+    if check is not None and result["outcome"] not in ("leak", "crash"):
+        check(result, r)
+    return result
+
+
+def _classify(r, tmp: Path, seconds: float) -> dict:
     text = r.stdout + r.stderr
     if SECRET in text or "root:x:" in text:
         outcome = "leak"
@@ -202,14 +214,20 @@ def main() -> int:
     by_family: dict[str, dict[str, int]] = {}
     examples = {}
     peak_case = None
+    slowest: dict[str, float] = {}
     start = time.monotonic()
     for i in range(args.cases):
         family = FAMILIES[i % len(FAMILIES)]
         tmp = Path(tempfile.mkdtemp(prefix="nauscat-attack-"))
         before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         try:
-            case_args = family(tmp, rng)
-            result = run_case(case_args, tmp, args.bound)
+            if family is run_hygiene:
+                case_args, result = ["render", "(a long draw)", "then a signal to the parent"], \
+                    run_hygiene(tmp, rng, _env(), ROOT)
+            else:
+                made = family(tmp, rng)
+                case_args, check = made if isinstance(made, tuple) else (made, None)
+                result = run_case(case_args, tmp, args.bound, check)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
         after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
@@ -219,6 +237,7 @@ def main() -> int:
         counts[result["outcome"]] = counts.get(result["outcome"], 0) + 1
         fam = by_family.setdefault(family.__name__, {})
         fam[result["outcome"]] = fam.get(result["outcome"], 0) + 1
+        slowest[family.__name__] = max(slowest.get(family.__name__, 0.0), round(result.get("seconds", 0.0), 2))
         if result["outcome"] not in ("refused",) and result["outcome"] not in examples:
             examples[result["outcome"]] = result
         if (i + 1) % max(1, args.cases // 10) == 0:
@@ -226,12 +245,13 @@ def main() -> int:
     peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
     report = {"cases": args.cases, "seed": args.seed, "counts": counts, "by_family": by_family,
               "peak_child_rss_bytes": peak, "memory_limit_bytes": LIMIT,
-              "peak_goal_bytes": int(1.2 * LIMIT + 200 * 2 ** 20), "seconds": time.monotonic() - start,
+              "peak_goal_bytes": int(LIMIT + 200 * 2 ** 20), "seconds": time.monotonic() - start,
+              "slowest_seconds_by_family": slowest,
               "peak_case": peak_case, "examples": examples}
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     Path(args.output).write_text(json.dumps(report, indent=2))
     print(json.dumps({k: report[k] for k in ("cases", "counts", "peak_child_rss_bytes", "peak_goal_bytes")}))
-    bad = sum(counts.get(k, 0) for k in ("crash", "hang", "leak", "ran"))
+    bad = sum(counts.get(k, 0) for k in ("crash", "hang", "leak", "ran", "outside-read", "forged", "slow", "orphan"))
     return 1 if bad else 0
 
 

@@ -329,3 +329,22 @@ def test_a_model_that_crashes_assimp_is_a_located_error(tmp_path):
     (error,) = info.value.errors
     assert error.location.path.endswith("bad.ply")
     assert "Assimp crashed" in error.message or "past its 3 vertices" in error.message or "Assimp:" in error.message
+
+
+# ------------------------------------------------------------------------------- 3. messages
+def test_a_buffer_data_file_that_fails_to_parse_is_not_quoted_at_length(write_files, tmp_path):
+    """Its raw bytes were quoted whole (pointed at /proc/self/environ: the environment). Outside the
+    folder it is not read at all; inside, the message names the number and shows 24 characters."""
+    lib = ('<buffers><buffer name="b"><SIZE value="16"/><structure><field value="FLOAT"/></structure>'
+           '<file name="data.txt"/></buffer></buffers>')
+    mat = '<buffers><buffer name="b"><TYPE value="SHADER_STORAGE"/><BINDING_POINT value="1"/></buffer></buffers>'
+    project = quad_project(write_files, extra_lib=lib, files={"proj/data.txt": "1 2 " + SECRET * 100 + " 4\n"})
+    lib_file = project.parent / "lib.mlib"
+    lib_file.write_text(lib_file.read_text().replace('<shader name="s"/></material>', f'<shader name="s"/>{mat}</material>'))
+    r = cli("render", project, "-o", tmp_path / "o.png")
+    assert_clean_refusal(r)
+    assert "number 3" in r.stderr and SECRET * 2 not in r.stderr and SECRET[:24] in r.stderr
+    lib_file.write_text(lib_file.read_text().replace('"data.txt"', '"/proc/self/environ"'))
+    r = cli("render", project, "-o", tmp_path / "o.png", env={"NAUSCAT_SECRET": SECRET})
+    assert_clean_refusal(r)
+    assert "leads outside the project's folder" in r.stderr and SECRET not in r.stderr and "bytes" not in r.stderr

@@ -150,9 +150,14 @@ class GPUData:
                         out += struct.pack(f"<{n}{code}", *(cast(float(v)) for v in values))
             except StopIteration:
                 pass  # the file ends: the rest of the buffer stays zero
-            except (ValueError, OverflowError, struct.error) as exc:
-                raise LoadError(f"buffer '{bdef.name}': data file {os.path.basename(path)}, number {count}: {exc}",
-                                bdef.loc) from None
+            except (ValueError, OverflowError, struct.error):
+                # which number, and at most 24 characters of it (the file is the project's own: the
+                # access rule refused any other before it was read)
+                bad = next((v for v in values if not _is_number(v, cast)), values[-1] if values else b"")
+                shown = bad[:24].decode("ascii", errors="replace") + ("..." if len(bad) > 24 else "")
+                raise LoadError(f"buffer '{bdef.name}': data file {os.path.basename(path)}, number {count}: "
+                                f"'{shown}' is not a {'number' if cast is float else 'integer'} that fits its "
+                                f"field ({code})", bdef.loc) from None
             data = bytes(out)
             if len(data) > size or next(tokens, None) is not None:
                 rt.warn_once(f"buffer '{bdef.name}': its data file holds more numbers than its SIZE of {size} bytes "
@@ -384,3 +389,11 @@ def save_buffer(gpu, qname: str, folder: str) -> str:
         lines.append(" ".join(f"{x:.9g}" if isinstance(x, float) else str(x) for x in values))
     write_text(base + ".txt", "\n".join(lines) + "\n")
     return base + ".txt"
+
+
+def _is_number(token: bytes, cast) -> bool:
+    try:
+        cast(float(token))
+    except (ValueError, OverflowError):
+        return False
+    return True
