@@ -174,14 +174,20 @@ def _env():
     return dict(os.environ, NAUSCAT_MAX_MEMORY=str(LIMIT), NAUSCAT_SECRET=SECRET)
 
 
+def _children_cpu() -> float:
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
 def run_case(args, tmp: Path, bound: float, check=None) -> dict:
-    t0 = time.monotonic()
+    t0, cpu0 = time.monotonic(), _children_cpu()
     try:
         r = subprocess.run([sys.executable, "-m", "nauscat", *map(str, args)], capture_output=True, text=True,
                            timeout=bound, cwd=ROOT, env=_env())
     except subprocess.TimeoutExpired:
         return {"outcome": "hang", "seconds": bound}
     result = _classify(r, tmp, time.monotonic() - t0)
+    result["cpu_seconds"] = _children_cpu() - cpu0  # the run's CPU time, its threads and children included
     if check is not None and result["outcome"] not in ("leak", "crash"):
         check(result, r)
     return result
@@ -215,6 +221,7 @@ def main() -> int:
     examples = {}
     peak_case = None
     slowest: dict[str, float] = {}
+    most_cpu: dict[str, float] = {}
     start = time.monotonic()
     for i in range(args.cases):
         family = FAMILIES[i % len(FAMILIES)]
@@ -227,7 +234,12 @@ def main() -> int:
             else:
                 made = family(tmp, rng)
                 case_args, check = made if isinstance(made, tuple) else (made, None)
-                result = run_case(case_args, tmp, args.bound, check)
+                # a Lua script's bound is CPU time (checked by the family); on a shared machine its
+                # 10 s of CPU can take several times that on the wall clock
+                bound = args.bound * 4 if family.__name__ == "case_lua" else args.bound
+                result = run_case(case_args, tmp, bound, check)
+                if result["outcome"] == "hang":
+                    result["args"] = [str(a).replace(str(tmp), "TMP") for a in case_args]
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
         after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
@@ -238,6 +250,7 @@ def main() -> int:
         fam = by_family.setdefault(family.__name__, {})
         fam[result["outcome"]] = fam.get(result["outcome"], 0) + 1
         slowest[family.__name__] = max(slowest.get(family.__name__, 0.0), round(result.get("seconds", 0.0), 2))
+        most_cpu[family.__name__] = max(most_cpu.get(family.__name__, 0.0), round(result.get("cpu_seconds", 0.0), 2))
         if result["outcome"] not in ("refused",) and result["outcome"] not in examples:
             examples[result["outcome"]] = result
         if (i + 1) % max(1, args.cases // 10) == 0:
@@ -246,7 +259,7 @@ def main() -> int:
     report = {"cases": args.cases, "seed": args.seed, "counts": counts, "by_family": by_family,
               "peak_child_rss_bytes": peak, "memory_limit_bytes": LIMIT,
               "peak_goal_bytes": int(LIMIT + 200 * 2 ** 20), "seconds": time.monotonic() - start,
-              "slowest_seconds_by_family": slowest,
+              "slowest_seconds_by_family": slowest, "most_cpu_seconds_by_family": most_cpu,
               "peak_case": peak_case, "examples": examples}
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     Path(args.output).write_text(json.dumps(report, indent=2))

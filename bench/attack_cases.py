@@ -15,7 +15,9 @@ import time
 from pathlib import Path
 
 MODES = ([], ["--lenient"], ["--strict"])
-LUA_BOUND = 10.0 + 15.0  # the stated bound (10 s of CPU a call) and the start-up and render around it
+# the stated bound is 10 s of CPU a script call; the run around it (start-up, the render, llvmpipe's
+# threads) is allowed 10 s of CPU more. CPU time, not wall time: the machine is shared
+LUA_BOUND = 10.0 + 10.0
 
 
 def _project(tmp, rng, **kw):
@@ -125,7 +127,7 @@ LUA_ATTACKS = [
 
 
 def _lua_bound(result, completed):
-    if result.get("seconds", 0) > LUA_BOUND:
+    if result.get("cpu_seconds", 0) > LUA_BOUND:
         result["outcome"] = "slow"
 
 

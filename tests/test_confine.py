@@ -348,3 +348,44 @@ def test_a_buffer_data_file_that_fails_to_parse_is_not_quoted_at_length(write_fi
     r = cli("render", project, "-o", tmp_path / "o.png", env={"NAUSCAT_SECRET": SECRET})
     assert_clean_refusal(r)
     assert "leads outside the project's folder" in r.stderr and SECRET not in r.stderr and "bytes" not in r.stderr
+
+
+# ------------------------------------------------------------------------------- 1, 4. files
+@pytest.mark.parametrize("mode", [[], ["--lenient"], ["--strict"]])
+def test_a_link_inside_the_folder_to_an_outside_file_is_refused(write_files, tmp_path, mode):
+    """A symbolic link is resolved and checked like the path itself, in every mode."""
+    secret = tmp_path / "secret.frag"
+    secret.write_text(f"#version 330\nout vec4 c;\nvoid main() {{ c = vec4(1); }} // {SECRET}\n")
+    project = quad_project(write_files)
+    os.symlink(secret, project.parent / "link.frag")
+    lib = project.parent / "lib.mlib"
+    lib.write_text(lib.read_text().replace('ps="f.frag"', 'ps="link.frag"'))
+    r = cli("render", project, "-o", tmp_path / "o.png", *mode)
+    assert_clean_refusal(r)
+    assert "leads outside the project's folder" in r.stderr and SECRET not in r.stderr
+    assert not (tmp_path / "o.png").exists()
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="making a folder someone else's needs root (chown)")
+def test_hard_links_are_refused_in_a_folder_that_is_not_the_users(write_files, tmp_path):
+    """The threat model's rule: a file with several hard links is refused when the project's folder
+    belongs to someone else; in the user's own folder it is read."""
+    import nauscat
+
+    secret = tmp_path / "secret.frag"
+    secret.write_text("#version 330\nout vec4 c;\nvoid main() { c = vec4(1); }\n")
+    project = quad_project(write_files)
+    os.link(secret, project.parent / "hard.frag")
+    lib = project.parent / "lib.mlib"
+    lib.write_text(lib.read_text().replace('ps="f.frag"', 'ps="hard.frag"'))
+    from nauscat.files import Access
+
+    access = Access(str(project.parent))
+    assert access.read(str(project.parent / "hard.frag"), "shader file").startswith(b"#version")  # the user's own
+    os.chown(project.parent, 54321, -1)
+    try:
+        with pytest.raises(nauscat.LoadError, match="has 2 hard links and the project's folder .* is not yours"):
+            access.read(str(project.parent / "hard.frag"), "shader file")
+        assert access.read(str(project.parent / "f.frag"), "shader file")  # one link: read
+    finally:
+        os.chown(project.parent, os.geteuid(), -1)
