@@ -102,7 +102,8 @@ def _loading(p: argparse.ArgumentParser, whose: str = "of the project") -> None:
                    help="report unknown tags, missing shader/model/texture files and harmless unsupported features "
                         "as warnings")
     p.add_argument("--strict", action="store_true",
-                   help="require well-formed XML, numbers without trailing junk, and files inside the project")
+                   help="require well-formed XML and numbers without trailing junk (files outside the project "
+                        "are refused in every mode)")
 
 
 def _scenes_folder(p: argparse.ArgumentParser) -> None:

@@ -132,7 +132,7 @@ class _Expansion:
         here = Location.at(path, number, line.index("#") + 1)
         if target in stack:
             raise ShaderError(f"#include cycle: {' -> '.join(stack + (target,))}", here)
-        if not os.path.exists(target):
+        if target not in self.read and not os.path.exists(target):  # (read already: it exists)
             raise ShaderError(f"#include file not found: '{name}' (looked for {target})", here)
         self.emit(target, stack + (target,), here, included=True)
         self.add(f"#line {number + 1} {idx}", idx, number)
