@@ -389,3 +389,20 @@ def test_hard_links_are_refused_in_a_folder_that_is_not_the_users(write_files, t
         assert access.read(str(project.parent / "f.frag"), "shader file")  # one link: read
     finally:
         os.chown(project.parent, os.geteuid(), -1)
+
+
+def test_validate_reads_the_models_a_render_would(tmp_path):
+    """A PLY that crashes Assimp: `validate` said ok, `render` blamed the GL driver. Both now say
+    where: the model, located, exit 2."""
+    proj = tmp_path / "proj"
+    proj.mkdir()
+    (proj / "m.ply").write_text(PLY_BAD_INDEX)
+    (proj / "p.xml").write_text("""<?xml version="1.0"?><project name="o" width="8" height="8"><assets>
+ <scenes><scene name="S"><file name="m.ply"/></scene></scenes>
+ <cameras><camera name="C"><POSITION x="0" y="0" z="3"/><VIEW x="0" y="0" z="-1"/></camera></cameras></assets>
+ <pipelines><pipeline name="main"><pass class="default" name="d"><scenes><scene name="S"/></scenes>
+ <camera name="C"/></pass></pipeline></pipelines></project>""")
+    for command in (["validate"], ["render", "-o", str(tmp_path / "o.png")]):
+        r = cli(command[0], proj / "p.xml", *command[1:])
+        assert_clean_refusal(r)
+        assert "m.ply" in r.stderr and "Assimp crashed" in r.stderr and "OpenGL driver" not in r.stderr

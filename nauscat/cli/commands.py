@@ -57,6 +57,7 @@ def cmd_validate(args, options) -> int:
     project = target_of(args).load(options)
     graph = [d for pl in project.pipelines for d in make_plan(project, pl.name).diagnostics]
     _print_diagnostics([*project.diagnostics, *graph])
+    _check_models(project)
     note = _scripts_note(project)
     if note:
         say(note)
@@ -70,6 +71,27 @@ def cmd_validate(args, options) -> int:
           f"{len(project.libraries) - 1} material librar{'y' if len(project.libraries) == 2 else 'ies'}, "
           f"{len(project.warnings) + len(graph)} warning(s)")
     return EXIT_OK
+
+
+def _check_models(project) -> None:
+    """Read every model file the scenes name, as `render` would (Assimp's in its confined child): a
+    model that cannot be read, or crashes Assimp, is a located error here too, not an `ok`."""
+    from ..errors import LoadError
+    from ..geometry.models import load_model
+    from ..limits import memory_limit
+
+    errors = []
+    limit = memory_limit()
+    for scene in project.scenes.values():
+        for f in scene.files:
+            def read(path, what, loc=f.loc):
+                return project.access.read(path, f"{what} file", loc, limit=limit)
+            try:
+                load_model(f.path, read, swap_yz="SWAP_YZ" in scene.params, quotable=project.access.quotable)
+            except LoadError as exc:
+                errors += exc.errors
+    if errors:
+        raise NauscatError(errors)
 
 
 def cmd_plan(args, options) -> int:
