@@ -82,8 +82,20 @@ SHRUNK = ("Nau3D leaves the sampler array tex1, which the compiler shrank to one
           "so its right quarter is black where nauscat samples T1_0 (red), as the library says; nauscat warns, "
           "located",
           "tests/test_parity.py::test_a_sampler_array_shrunk_to_one_element_is_set_and_nau3d_differs_located")
+ANIMATED = ("animated by a looping TimeSensor: the picture is the animation at the time since the project was "
+            "loaded, which a window shot does not fix (Nau3D's clock starts seconds before the shot, a loaded "
+            "machine's seconds)")
+RESIZED = ("a pass draws into a render target through an explicit viewport: Nau3D resizes the target to the "
+           "viewport's size in its window every frame (Pass::prepare), nauscat keeps the target's SIZE (a located "
+           "warning)", "tests/test_parity.py::test_a_render_target_drawn_through_a_viewport_says_how_nau3d_differs")
 EXPLAINED: dict[str, tuple[str, str]] = {
+    "barrel/textureModelDeferred.xml": RESIZED,
+    "barrel/textureModelInstancedPixelWriteMap.xml": RESIZED,
+    "depthbuffer/depthbuffer.xml": RESIZED,
     "testArrayOfTextures - 2/testArrayOfTextures.xml": SHRUNK,
+    "testInterpolator/testInterpolator.xml": (
+        ANIMATED, "tests/test_scripts.py::test_a_time_sensor_moves_a_scene_through_an_interpolator"),
+    "ogreTests/ogreposetest2.xml": (ANIMATED, "tests/test_events.py::test_animate_plays_an_ogre_pose_animation"),
 }
 
 
@@ -310,6 +322,23 @@ def table(rows: list[dict], name: str, seconds: float) -> str:
     return "\n".join(lines) + "\n"
 
 
+def retable(stem: Path) -> int:
+    """The table again from `stem`.json: the differing rows judged against the current EXPLAINED."""
+    data = json.loads(stem.with_suffix(".json").read_text())
+    for row in data["rows"]:
+        if row["outcome"] in ("differs", "differs-explained"):
+            for key in ("why", "test"):
+                row.pop(key, None)
+            row["outcome"] = "differs"
+            if row["project"] in EXPLAINED:
+                row.update(outcome="differs-explained", why=EXPLAINED[row["project"]][0],
+                           test=EXPLAINED[row["project"]][1])
+    stem.with_suffix(".json").write_text(json.dumps(data, indent=2) + "\n")
+    stem.with_suffix(".md").write_text(table(data["rows"], data["name"], data["seconds"]))
+    print(stem.with_suffix(".md").read_text().splitlines()[2])
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--corpus", type=Path, default=CORPUS)
@@ -318,7 +347,11 @@ def main() -> int:
     ap.add_argument("--cache", type=Path, default=Path("/tmp/parity/nau3d"))
     ap.add_argument("--label", help="the cache's prefix for this corpus (default: --name)")
     ap.add_argument("--only", help="a regular expression: only projects whose path matches")
+    ap.add_argument("--retable", action="store_true",
+                    help="only rewrite the table from the JSON of an earlier run, with the current EXPLAINED")
     args = ap.parse_args()
+    if args.retable:
+        return retable(ROOT / "bench" / "results" / "parity" / args.name)
     start = time.monotonic()
     rows, pictures = [], {}
     for project in discover(args.corpus):
@@ -334,6 +367,9 @@ def main() -> int:
         rows.append(judge(rel, nau, ours, args.corpus))
         if "mean_levels" in rows[-1]:
             pictures[rel] = (_png(nau["png"]), ours["final"])
+            from PIL import Image  # nauscat's picture beside Nau3D's shot, to look at
+            Image.fromarray(screen.as_screen(ours["final"])).save(str(args.cache / slug(args.label or args.name, rel))
+                                                                + ".nauscat.png")
         print(f"[parity] {rows[-1]['outcome']:<18} {rel}", file=sys.stderr)
     out = ROOT / "bench" / "results" / "parity"
     out.mkdir(parents=True, exist_ok=True)

@@ -173,3 +173,41 @@ def test_random_uniform_content_has_the_uniform_distributions_statistics(write_f
     n, sigma = rgb.shape[0], 255.0 / np.sqrt(12.0)
     np.testing.assert_allclose(rgb.mean(axis=0), 127.5, atol=4 * sigma / np.sqrt(n))
     np.testing.assert_allclose(rgb.std(axis=0), sigma, atol=4 * sigma / np.sqrt(2 * n) * 1.1)
+
+
+RT_VIEWPORT = """<?xml version="1.0"?>
+<project name="T" width="8" height="8">
+ <assets>
+  <viewports><viewport name="half"><SIZE width="0.5" height="1.0"/></viewport></viewports>
+  <materialLibs><materialLib filename="lib.mlib"/></materialLibs>
+ </assets>
+ <pipelines><pipeline name="main">
+  <pass class="quad" name="fill">
+   <viewport name="half"/>
+   <renderTarget name="rt" fromLibrary="L"/>
+   <material name="show" fromLibrary="L"/>
+  </pass>
+  <pass class="quad" name="show"><texture name="colour" fromLibrary="L"/></pass>
+ </pipeline></pipelines>
+</project>"""
+
+
+def test_a_render_target_drawn_through_a_viewport_says_how_nau3d_differs(write_files, runtime_factory):
+    """A pass with a 16x16 render target and a viewport half the window wide: Nau3D resizes the target
+    to the viewport (4x8 here) every frame; nauscat keeps 16x16 and draws all of it, and says so,
+    located at the <viewport> tag."""
+    mlib = """
+ <renderTargets><renderTarget name="rt"><SIZE width="16" height="16"/><CLEAR_VALUES r="0" g="0" b="1" a="1"/>
+  <colors><color name="colour" internalFormat="RGBA"/></colors></renderTarget></renderTargets>""" + \
+        show_material("red.frag", "none", "").replace('<textures><texture name="none" UNIT="0">', "<!--").replace(
+            "</texture></textures>", "-->")
+    root = quad_project(write_files, mlib, (8, 8), {"red.frag": "#version 330\nout vec4 c;\n"
+                                                                "void main() { c = vec4(1, 0, 0, 1); }\n"})
+    (root / "p.xml").write_text(RT_VIEWPORT)
+    project = nauscat.load(str(root / "p.xml"))
+    (w,) = [d for d in project.warnings if "resizes the render target" in d.message]
+    assert "viewport 'half'" in w.message and "Pass::prepare" in w.message and w.location.line_col == (9, 5)
+    rt = runtime_factory(project)
+    colour = rt.render().read("L::colour")[..., :3]
+    assert colour.shape == (16, 16, 3)
+    assert (colour == (255, 0, 0)).all()

@@ -73,8 +73,21 @@ def load_pass(ctx: Context, c: Node, pipeline: m.Pipeline) -> m.Pass | None:
             tags[child.tag](ctx, child, p)
         elif child.tag in ALL_TAGS:
             ctx.err(f"<{child.tag}> is not a tag of {name} passes; {valid(tags)}", child.loc)
+    warn_viewport_resizes_target(ctx, c, p)
     cls.finish(ctx, c, p, pipeline)
     return p
+
+
+def warn_viewport_resizes_target(ctx: Context, c: Node, p: m.Pass) -> None:
+    """A pass with a render target and an explicit viewport: Nau3D's Pass::prepare sets the render
+    target's SIZE to the viewport's absolute size (a relative viewport: a fraction of the window)
+    every frame; nauscat keeps the target's SIZE and draws all of it."""
+    tags = {child.tag: child for child in c.children}
+    view = tags.get("viewport") or tags.get("viewports")
+    if "renderTarget" in tags and view is not None and p.viewport:
+        ctx.warn(f"pass '{p.full_name}' draws into a render target through viewport '{p.viewport}': Nau3D resizes "
+                 "the render target to the viewport's size in the window every frame (Pass::prepare); nauscat "
+                 "keeps the target's SIZE and draws all of it", view.loc)
 
 
 # ------------------------------------------------------------------------------ common pass tags
