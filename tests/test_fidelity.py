@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from nauscat.render.execution.transforms import CameraMatrices
+from nauscat.geometry.transforms import CameraMatrices
 from tests.conftest import REPO
 from tests.test_scattering_scenes import pixel_rays, render, sphere_hit
 

@@ -52,9 +52,9 @@ PASS_NESTED_LIB = ('<textures><texture name="t"><WIDTH value="4"/><HEIGHT value=
 CONSUMERS = {
     "PASS": ["render/execution/runtime.py", "render/execution/passctx.py", "render/execution/draw.py", "passes",
              "project/loader/pipelines.py"],
-    "CAMERA": ["render/execution/transforms.py", "project/loader/assets.py", "render/gl/window.py"],
+    "CAMERA": ["geometry/transforms.py", "project/loader/assets.py", "render/gl/window.py"],
     "VIEWPORT": ["render/execution/views.py", "render/execution/passctx.py", "project/loader/assets.py"],
-    "SCENE": ["render/execution/transforms.py"], "SCENE_OBJECT": ["render/execution/transforms.py"],
+    "SCENE": ["geometry/transforms.py"], "SCENE_OBJECT": ["geometry/transforms.py"],
     "RENDER_TARGET": ["render/execution/passctx.py", "render/resources/store.py", "project/loader/libraries.py", "project/library.py"],
     "TEXTURE": ["render/resources/store.py", "render/resources/textures.py", "project/loader/libraries.py"],
     "ARRAY_OF_TEXTURES": ["project/loader/libraries.py", "project/loader/materials.py"],
@@ -180,7 +180,7 @@ def test_each_attribute_is_honoured_or_warned(tmp_path, type_name, name, adef):
 
 
 def test_the_valueof_types_the_loader_accepts_are_the_ones_the_runtime_feeds():
-    from nauscat.render.execution.uniforms import GETTERS
+    from nauscat.render.resources.uniforms import GETTERS
 
     assert set(VALUEOF_TYPES_SUPPORTED) == set(GETTERS)
 

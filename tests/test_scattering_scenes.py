@@ -16,7 +16,7 @@ import pytest
 from PIL import Image
 
 import nauscat
-from nauscat.render.execution.transforms import CameraMatrices
+from nauscat.geometry.transforms import CameraMatrices
 from tests.conftest import REPO
 
 SPACE = REPO / "projects" / "earth-from-space"

@@ -147,6 +147,22 @@ def test_no_import_circles():
     assert cycles(graph) == []
 
 
+# render/'s layers, lowest first: a module imports from its own layer or those below
+RENDER_LAYERS = ("gl", "resources", "scripting", "execution")
+
+
+def test_render_layers_import_only_downwards():
+    graph, _ = import_graph()
+    upward = []
+    for a, targets in graph.items():
+        for b in targets:
+            pa, pb = a.split("."), b.split(".")
+            if pa[:2] == pb[:2] == ["nauscat", "render"] and len(pa) > 3 and len(pb) > 3:
+                if RENDER_LAYERS.index(pb[2]) > RENDER_LAYERS.index(pa[2]):
+                    upward.append(f"{a} -> {b}")
+    assert upward == []
+
+
 def test_no_private_names_across_modules():
     _, private = import_graph()
     assert private == [], "\n".join(f"{a} uses {b}.{n}" for a, b, n in private)

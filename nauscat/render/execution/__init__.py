@@ -1,1 +1,2 @@
-"""Execution: the runtime loop, pass sequencing, drawing, materials, uniforms, transforms, captures and the memory budget."""
+"""Execution: the runtime loop, pass sequencing, the PassContext, drawing, materials, readback, captures
+and the memory budget; on top of gl/, resources/ and scripting/."""

@@ -13,8 +13,8 @@ import numpy as np
 from ...errors import ShaderError
 from ...project import model as m
 from ..resources.textures import check_samplers
-from .transforms import normal_matrix
-from .uniforms import Binding, bind_program
+from ...geometry.transforms import normal_matrix
+from ..resources.uniforms import Binding, bind_program
 
 
 @dataclass

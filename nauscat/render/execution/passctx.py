@@ -16,8 +16,8 @@ from ...project import model as m
 from ..gl.glstate import colour_mask, depth_clamp
 from ..resources.store import SceneItem
 from . import draw as drawing
-from .transforms import IDENTITY_MATRICES
-from .uniforms import bind_program
+from ...geometry.transforms import IDENTITY_MATRICES
+from ..resources.uniforms import bind_program
 
 
 class PassContext:

@@ -5,7 +5,7 @@ passes with their scripts is sequence.py; each live pass (see project.plan) is e
 (nauscat.passes) through a PassContext (passctx.py), which binds the pass's render target or the
 output, sets the viewport (views.py), clears, then draws the items draw.py builds (materials from
 materials.py, uniforms from uniforms.py, GL objects from render/resources/, state from
-render/gl/glstate.py). Reading back is render/gl/readback.py, the window's controls
+render/gl/glstate.py). Reading back is readback.py, the window's controls
 render/gl/window.py, the memory budget budget.py.
 
 The loaded project is never written: cameras, lights, the RENDERER attributes, every pass's
@@ -22,7 +22,7 @@ from ...errors import Diagnostic, GLError, LoadError, Location
 from ...limits import MAX_SIDE, memory_limit, side_in_range
 from ...project import model as m
 from ...project.plan import OUTPUT, Plan, make_plan
-from ..gl import readback
+from . import readback
 from .budget import check_budget
 from ..gl.glstate import StateCache
 from ..resources import textures
@@ -30,7 +30,7 @@ from .materials import Materials
 from ..resources.store import Resources
 from .passctx import PassContext
 from .sequence import PassRun, PipelineRun, Sequencer, runs_this_frame
-from .uniforms import DrawContext
+from ..resources.uniforms import DrawContext
 from .views import Views
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...errors import NauscatError
 from ...project import model as m
-from .transforms import CameraMatrices
+from ...geometry.transforms import CameraMatrices
 
 
 class Views:

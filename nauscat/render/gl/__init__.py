@@ -1,1 +1,1 @@
-"""GL services: the context, extensions, queries, state, readback and the window."""
+"""GL services: the context, extensions, queries, state and the window (the lowest layer of render/)."""

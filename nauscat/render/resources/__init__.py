@@ -1,1 +1,2 @@
-"""GPU resources: textures, buffers, uniform blocks, shaders and their preprocessing."""
+"""GPU resources: textures, buffers, uniform blocks, uniforms (valueof -> bytes), shaders and their
+preprocessing; on top of gl/."""

@@ -20,7 +20,7 @@ import numpy as np
 from ...errors import Diagnostic, ShaderError
 from ...project import model as m
 from ..gl.glquery import BlockLayout, Member
-from ..execution.uniforms import accepts, glsl_type_name, make_getter
+from .uniforms import accepts, glsl_type_name, make_getter
 
 _COMPONENTS = {"float": 1, "int": 1, "uint": 1, "bool": 1, "vec2": 2, "vec3": 3, "vec4": 4, "ivec2": 2, "ivec3": 3,
                "ivec4": 4, "uvec2": 2, "uvec3": 3, "uvec4": 4, "bvec2": 2, "bvec3": 3, "bvec4": 4}

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import moderngl
 import numpy as np
@@ -17,8 +17,10 @@ from .glslpp import check_expansion
 from .formats import colour_format
 from . import textures
 from ..gl.glstate import COMPARE
-from ..execution.materials import Materials
-from ..execution.transforms import model_matrix
+from ...geometry.transforms import model_matrix
+
+if TYPE_CHECKING:  # the runtime's materials (render/execution/materials.py) are handed in
+    from ..execution.materials import Materials
 
 STAGE_KEYWORDS = {"vs": "vertex_shader", "ps": "fragment_shader", "gs": "geometry_shader",
                   "tc": "tess_control_shader", "te": "tess_evaluation_shader"}
@@ -313,7 +315,7 @@ class Resources:
 
     def frustum(self, camera: m.Camera) -> Mesh:
         """Every Nau3D camera is also a scene: its view frustum as lines (square aspect)."""
-        from ..execution.transforms import CameraMatrices
+        from ...geometry.transforms import CameraMatrices
 
         mats = CameraMatrices(camera.values, 1.0)
         inv = np.linalg.inv(mats.projection_view)

@@ -1,1 +1,1 @@
-"""Scripting: Lua and Python scripts over one API, and animation."""
+"""Scripting: Lua and Python scripts over one API, and animation; on top of gl/ and resources/."""

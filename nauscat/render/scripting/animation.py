@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...project import model as m
-from ..execution.transforms import model_matrix, normal_matrix, rotate, translate
+from ...geometry.transforms import model_matrix, normal_matrix, rotate, translate
 
 
 class Animator:

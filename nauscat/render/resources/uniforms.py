@@ -13,8 +13,8 @@ import numpy as np
 from ...errors import Diagnostic, ShaderError
 from ...project import model as m
 from ...project.registry import GLSL_TYPES
-from ..resources import getters
-from .transforms import CameraMatrices
+from . import getters
+from ...geometry.transforms import CameraMatrices
 
 GL_TYPE_NAMES = {
     0x1406: "float", 0x8B50: "vec2", 0x8B51: "vec3", 0x8B52: "vec4", 0x1404: "int", 0x8B53: "ivec2",
