@@ -151,8 +151,8 @@ def test_no_import_circles():
 RENDER_LAYERS = ("gl", "resources", "scripting", "execution")
 
 
-def test_render_layers_import_only_downwards():
-    graph, _ = import_graph()
+def upward_imports(graph: dict[str, set[str]]) -> list[str]:
+    """Imports from a render/ layer above the importer's own."""
     upward = []
     for a, targets in graph.items():
         for b in targets:
@@ -160,7 +160,14 @@ def test_render_layers_import_only_downwards():
             if pa[:2] == pb[:2] == ["nauscat", "render"] and len(pa) > 3 and len(pb) > 3:
                 if RENDER_LAYERS.index(pb[2]) > RENDER_LAYERS.index(pa[2]):
                     upward.append(f"{a} -> {b}")
-    assert upward == []
+    return sorted(upward)
+
+
+def test_render_layers_import_only_downwards():
+    graph, _ = import_graph()
+    assert upward_imports({"nauscat.render.gl.x": {"nauscat.render.execution.y"}}) == [
+        "nauscat.render.gl.x -> nauscat.render.execution.y"]  # the check sees one
+    assert upward_imports(graph) == []
 
 
 def test_no_private_names_across_modules():
