@@ -232,6 +232,9 @@ def judge(rel: str, nau: dict, ours: dict, corpus: Path) -> dict:
         if max(abs(x - y) for x, y in zip(ma + sa, mb + sb)) <= STAT_LEVELS:
             row.update(outcome="matches-statistics", test=RANDOM[rel])
             return row
+    if len(np.unique(ref.reshape(-1, 3), axis=0)) == 1:
+        row.update(outcome="nau3d-no-picture", nau3d_line=f"its window stayed one colour for {nau['seconds']} s")
+        return row
     row["first_pass"] = screen.first_differing_pass(ref, ours["names"], ours["states"]) or \
         "(the clear: pixels no pass draws)"
     if rel in EXPLAINED:
@@ -279,11 +282,14 @@ def contact_sheet(rows: list[dict], pictures: dict[str, tuple], path: Path, widt
     sheet.save(path)
 
 
-OUTCOMES = ("matches", "matches-statistics", "differs-explained", "differs", "nau3d-fails", "nauscat-refuses")
+OUTCOMES = ("matches", "matches-statistics", "differs-explained", "differs", "nau3d-fails", "nau3d-no-picture",
+            "nauscat-refuses")
 
 
 def why(row: dict) -> str:
     o = row["outcome"]
+    if o == "nau3d-no-picture":
+        return f"Nau3D drew nothing it could be compared with: {row['nau3d_line']} (nauscat draws it)"
     if o == "nau3d-fails":
         ours = {"renders": "nauscat renders it", "renders-lenient": "nauscat renders it only with --lenient: "
                 + "; ".join(row.get("leniencies", [])[:1]), "refuses": "nauscat refuses it too: "
@@ -312,7 +318,8 @@ def table(rows: list[dict], name: str, seconds: float) -> str:
              f"(mean <= {screen.MATCH_MEAN:g} levels, <= {100 * screen.MATCH_OFF:g} % of pixels off by > "
              f"{screen.OFF_LEVELS}), {counts['matches-statistics']} match in their statistics (random content), "
              f"{counts['differs-explained']} differ with the reason explained and tested, "
-             f"{counts['differs']} differ unexplained. Nau3D itself fails on {counts['nau3d-fails']}; nauscat "
+             f"{counts['differs']} differ unexplained. Nau3D itself fails on {counts['nau3d-fails']} and shows no picture "
+             f"within its wait on {counts['nau3d-no-picture']}; nauscat "
              f"refuses {counts['nauscat-refuses']} that Nau3D draws. ({seconds:.0f} s)", "",
              "| project | outcome | mean (levels) | off > 24 | FLIP | notes |", "|---|---|---|---|---|---|"]
     for r in rows:
@@ -322,10 +329,17 @@ def table(rows: list[dict], name: str, seconds: float) -> str:
     return "\n".join(lines) + "\n"
 
 
-def retable(stem: Path) -> int:
-    """The table again from `stem`.json: the differing rows judged against the current EXPLAINED."""
+def retable(stem: Path, cache: Path, label: str) -> int:
+    """The table again from `stem`.json: the differing rows judged against the current EXPLAINED, and
+    against Nau3D's cached shot (one colour: no picture)."""
     data = json.loads(stem.with_suffix(".json").read_text())
     for row in data["rows"]:
+        shot = cache / (slug(label, row["project"]) + ".png")
+        if row["outcome"] in ("differs", "differs-explained") and shot.exists() and \
+                len(np.unique(_png(str(shot)).reshape(-1, 3), axis=0)) == 1:
+            seconds = (Path(str(shot) + ".rc").read_text().split() or ["?"])[-1]
+            row.update(outcome="nau3d-no-picture", nau3d_line=f"its window stayed one colour for {seconds} s")
+            continue
         if row["outcome"] in ("differs", "differs-explained"):
             for key in ("why", "test"):
                 row.pop(key, None)
@@ -351,7 +365,7 @@ def main() -> int:
                     help="only rewrite the table from the JSON of an earlier run, with the current EXPLAINED")
     args = ap.parse_args()
     if args.retable:
-        return retable(ROOT / "bench" / "results" / "parity" / args.name)
+        return retable(ROOT / "bench" / "results" / "parity" / args.name, args.cache, args.label or args.name)
     start = time.monotonic()
     rows, pictures = [], {}
     for project in discover(args.corpus):
