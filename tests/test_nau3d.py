@@ -57,14 +57,15 @@ def test_validate_nau3d_lists_exactly_the_projects_extensions(name):
     mlibs = "".join(Path(lib.path).read_text() for lib in project.libraries.values() if lib.path.startswith(str(PROJECTS)))
     texts = {"sweep": len(re.findall(r"\bsweep(?:Group)?=", xml)),
              "camera-side": len(re.findall(r"\bcamera(?:Outside|Inside)=", xml)),
-             "size-output": len(re.findall(r'\bsize="output"', mlibs))}
+             "size-output": len(re.findall(r'\bsize="output"', mlibs)),
+             "rt-size": len(re.findall(r'<valueof[^>]*type="RENDER_TARGET"[^>]*component="SIZE"', mlibs))}
     expected = {**EXTENSIONS[name], **{k: n for k, n in texts.items() if n}}
     assert dict(collections.Counter(c.kind for c in found)) == expected
     for c in found:  # each located where it is written
         line = Path(c.location.path).read_text().splitlines()[c.location.line_col[0] - 1]
         assert line[c.location.line_col[1] - 1:].startswith(
             {"sweep": "sweep", "camera-side": "camera", "size-output": "size", "include": "#include",
-             "height-one": "height"}[c.kind]), (c, line)
+             "height-one": "height", "rt-size": "component"}[c.kind]), (c, line)
 
 
 def test_validate_nau3d_on_the_nau_port(capsys):
@@ -145,6 +146,32 @@ def test_export_writes_height_two_for_a_target_one_texel_tall(tmp_path):
     exported = nauscat.load(target)
     assert exported.libraries["Bruneton"].render_targets["groundLightRT"].size == (256, 2)
     assert find_constructs(exported) == []
+
+
+@pytest.mark.parametrize("name, sizes", [
+    ("earth-from-space/hillaire.xml", {"transmittanceRT": (128, 32), "multipleScatteringRT": (32, 32),
+                                       "skyViewRT": (48, 32), "groundRT": (64, 64)}),
+    ("sunrise/bruneton.xml", {"transmittanceRT": (128, 32), "groundLightRT": (256, 2)})])
+def test_export_feeds_render_target_sizes_from_attributes(runtime_factory, tmp_path, name, sizes):
+    """Nau3D gives a uniform fed from RENDER_TARGET SIZE (0, 0) (its getProp reads UIVEC2 from the UIVEC3
+    table): the export feeds it from RENDERER IVEC2 attributes, the sizes of the targets as exported
+    (size="output" at the export's size, height 1 as 2), and nauscat draws the export as the original."""
+    project = nauscat.load(str(PROJECTS / name))
+    pipeline = project.active_pipeline
+    target, notes = export_nau3d(project, str(tmp_path / "out"), size=(64, 64))
+    exported = nauscat.load(target)
+    values = [v for lib in exported.libraries.values() for mat in lib.materials.values() for v in mat.values]
+    assert not [v for v in values if v.type == "RENDER_TARGET"]
+    lib = Path(name).stem.capitalize()
+    renderer = exported.registry["RENDERER"].defaults()
+    for rt, size in sizes.items():
+        assert tuple(renderer[f"nauscatSize_{lib}_{rt}"]) == size
+    fed = [v for v in values if v.component.startswith("nauscatSize_")]
+    assert len(fed) == len(re.findall(r'component="SIZE"', "".join(Path(lib.path).read_text()
+                                                                   for lib in project.libraries.values())))
+    assert all(v.type == "RENDERER" and v.dtype == "IVEC2" for v in fed)
+    assert np.array_equal(_render(runtime_factory, PROJECTS / name, pipeline),
+                          _render(runtime_factory, Path(target), pipeline))
 
 
 def test_export_refuses_what_it_cannot_carry_located(write_files, capsys):

@@ -10,6 +10,9 @@ Checked against Nau3D's source (github.com/Nau3D/nau) and its GLUT demo on this 
   height 1 gets names that are not textures, as above, and Nau3D stops;
 - its texture table makes DEPTH_COMPONENT24 with type UNSIGNED_INT_24_8, which Mesa refuses for
   GL_DEPTH_COMPONENT (`GL_INVALID_OPERATION in glTexImage2D`): the target is incomplete, Nau3D stops;
+- `attributeValues.cpp` `AttributeValues::getProp` returns a UIVEC2 property from its UIVEC3 table
+  (`m_UInt3Props`), where a render target's SIZE (UIVEC2) never is: a uniform fed from RENDER_TARGET
+  SIZE reads (0, 0) in Nau3D, whatever the target (a shader dividing gl_FragCoord by it gets inf);
 - `glProgram.cpp` hands each shader file to the compiler as it is: there is no `#include`;
 - a map's `cameraOutside=`/`cameraInside=` and a constant's `sweep=`/`sweepGroup=` are attributes
   Nau3D never asks for: the map applies wherever the camera is, the sweep is dropped;
@@ -42,6 +45,10 @@ KINDS = {
     "depth24": ("Nau3D makes DEPTH_COMPONENT24 with type UNSIGNED_INT_24_8, which Mesa refuses "
                 "(GL_INVALID_OPERATION in glTexImage2D): the target is incomplete and Nau3D stops",
                 "export writes DEPTH_COMPONENT32F"),
+    "rt-size": ("Nau3D feeds the uniform (0, 0): AttributeValues::getProp reads a UIVEC2 property from its UIVEC3 "
+                "table, which holds no render target SIZE",
+                "export feeds it from a RENDERER IVEC2 attribute holding the size of the target the material's passes "
+                "write"),
     "frame-count": ("Nau3D counts frames once for the whole run (FRAME_COUNT), nauscat from 0 in each pipeline of "
                     "a RUN_ALL sequence: in a pipeline after the first, Nau3D runs this pass on other frames",
                     "export keeps it: plain Nau3D has no per-pipeline frame count"),
@@ -130,6 +137,11 @@ def _library_file(root: Node, lib: m.MaterialLib) -> list[Construct]:
             if depth.get("internalFormat") == "DEPTH_COMPONENT24":
                 found.append(Construct("depth24", f"internalFormat=\"DEPTH_COMPONENT24\" on the depth of render "
                                        f"target '{rt.get('name')}'", depth.attr_loc("internalFormat")))
+    for mat in _children(root, "materials", "material"):
+        for v in _children(mat, "shader", "values", "valueof"):
+            if v.get("type") == "RENDER_TARGET" and v.get("component") == "SIZE":
+                found.append(Construct("rt-size", f"uniform '{v.get('uniform')}' of material '{mat.get('name')}' "
+                                       "from RENDER_TARGET SIZE", v.attr_loc("component")))
     return found
 
 

@@ -9,6 +9,8 @@ GLUT demo opens as it is. Every construct `constructs` lists is rewritten as its
   compiles (with `#line` markers; a comment at the top names the source-string numbers' files);
 - a render target of height 1 gets height 2 (Nau3D makes no texture one texel tall);
 - DEPTH_COMPONENT24 depth attachments become DEPTH_COMPONENT32F (Nau3D cannot make the former on Mesa);
+- a uniform fed from a render target's SIZE (Nau3D always gives it (0, 0)) is fed from a RENDERER
+  attribute of type IVEC2 the export adds, holding that target's size as the export writes it;
 - texture images are copied beside it. Model files, scripts and buffer data files are not carried
   yet: a project that names one is refused, located.
 The XML is rewritten with lxml, comments and layout kept."""
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import shutil
 
 from ..errors import Diagnostic, Location, NauscatError
@@ -58,6 +61,7 @@ class Exporter:
         self.defines = dict(defines or {})
         self.notes: list[Diagnostic] = []
         self._written: dict[str, str] = {}  # source path -> path relative to out
+        self._sizes: dict[str, tuple[int, int]] = {}  # RENDERER IVEC2 attribute -> render target size
 
     def note(self, message: str, loc: Location | None = None) -> None:
         self.notes.append(Diagnostic("note", f"export: {message}", loc))
@@ -92,6 +96,7 @@ class Exporter:
                 c.attrib.pop(attr, None)
             if c.get("name") in self.defines:
                 c.set("value", _number(self.defines[c.get("name")]))
+        self._size_attributes(root)
         for lib in root.iterfind("assets/materialLibs/materialLib"):
             path = os.path.normpath(os.path.join(base, lib.get("filename", "")))
             if path in libs:
@@ -142,6 +147,7 @@ class Exporter:
         tree = _parse(path)
         root = tree.getroot()
         self._render_targets(root, path)
+        self._target_sizes(root, path)
         self._textures(root, path)
         for sh in root.iterfind("shaders/shader"):
             self._shader(root.get("name"), sh, path)
@@ -167,6 +173,71 @@ class Exporter:
             for depth in rt.iterfind("depth"):
                 if depth.get("internalFormat") == "DEPTH_COMPONENT24":
                     depth.set("internalFormat", "DEPTH_COMPONENT32F")
+
+    def _exported_size(self, qname: str) -> tuple[int, int] | None:
+        rt = self.project.render_target(qname)
+        if rt is None:
+            return None
+        w, h = self.size if rt.follows_output else rt.size
+        return w, 2 if h == 1 and not rt.follows_output else h
+
+    def _drawn_by(self, material: str) -> list[m.Pass]:
+        """The passes of the pipeline Nau3D runs that draw `material` (a quad pass's own, or mapped to)."""
+        name = self.pipeline or self.project.active_pipeline
+        return [p for p in self.project.get_pipeline(name).passes
+                if getattr(p.data, "material", None) == material or any(mp.to_material == material
+                                                                         for mp in p.material_maps)]
+
+    def _target_sizes(self, root, path: str) -> None:
+        """Nau3D's AttributeValues::getProp returns a UIVEC2 property from its UIVEC3 table, which holds
+        nothing for a render target's SIZE: such a uniform reads (0, 0) in Nau3D. The export feeds it from
+        a RENDERER attribute holding the size instead (one per target; left as it is, with a note, where
+        the passes that draw the material write targets of different sizes)."""
+        lib = root.get("name")
+        for mat in root.iterfind("materials/material"):
+            for v in mat.iterfind("shader/values/valueof"):
+                if v.get("type") != "RENDER_TARGET" or v.get("component") != "SIZE":
+                    continue
+                context, loc = v.get("context", "CURRENT"), Location.at(path, v.sourceline)
+                targets = ([p.render_target for p in self._drawn_by(f"{lib}::{mat.get('name')}") if p.render_target]
+                           if context == "CURRENT" else [context if "::" in context else f"{lib}::{context}"])
+                sizes = {t: self._exported_size(t) for t in dict.fromkeys(targets)}
+                if len(set(sizes.values())) != 1 or None in sizes.values():
+                    self.note(f"material '{mat.get('name')}': uniform '{v.get('uniform')}' left reading "
+                              f"RENDER_TARGET SIZE (Nau3D gives (0, 0)): its passes write {sorted(sizes) or 'no target'}",
+                              loc)
+                    continue
+                target, size = next(iter(sizes.items()))
+                attr = "nauscatSize_" + re.sub(r"\W", "_", target.replace("::", "_"))
+                self._sizes[attr] = size
+                for key in ("context", "id"):
+                    v.attrib.pop(key, None)
+                v.set("type", "RENDERER")
+                v.set("component", attr)
+                self.note(f"material '{mat.get('name')}': uniform '{v.get('uniform')}' from RENDERER '{attr}' "
+                          f"({size[0]}, {size[1]}), the size of '{target}' (Nau3D reads RENDER_TARGET SIZE as (0, 0))",
+                          loc)
+
+    def _size_attributes(self, root) -> None:
+        """The RENDERER IVEC2 attributes `_target_sizes` refers to, in the project's <attributes>."""
+        from lxml import etree
+
+        if not self._sizes:
+            return
+        assets = root.find("assets")
+        attributes = assets.find("attributes")
+        if attributes is None:
+            attributes = etree.SubElement(assets, "attributes")
+        indent = "\n" + "\t" * 3
+        if len(attributes):
+            attributes[-1].tail = indent
+        attributes.append(etree.Comment(" nauscat export: render target sizes (Nau3D reads RENDER_TARGET SIZE as "
+                                        "(0, 0)) "))
+        attributes[-1].tail = indent
+        for name, (w, h) in self._sizes.items():
+            el = etree.SubElement(attributes, "attribute", type="RENDERER", name=name, data="IVEC2", x=str(w), y=str(h))
+            el.tail = indent
+        el.tail = indent[:-1]
 
     def _copy(self, src: str, folder: str) -> str:
         if src not in self._written:
