@@ -63,9 +63,9 @@ def main(argv=None) -> None:
             print(f"{name} --quick: {run['wall_s']} s wall, {run['cpu_s']} s CPU (goal {GOALS[name]:g} s); "
                   f"load {run['load_average_before'][0]} -> {run['load_average_after'][0]}", file=sys.stderr)
     previous = json.loads(Path(args.output).read_text()) if args.only and os.path.exists(args.output) else {}
-    if previous:
+    if previous:  # one command measured again: the other's run and the earlier records stay
         previous.get("runs", {}).update(out["runs"])
-        out["runs"] = previous["runs"]
+        out = {**previous, "machine": out["machine"], "runs": previous["runs"]}
     Path(args.output).write_text(json.dumps(out, indent=1) + "\n")
     print(args.output)
 

@@ -57,12 +57,13 @@ def _number_front(ax, front: list[dict], error: str) -> None:
     written at the points overlap where the front is dense, as at Bruneton's)."""
     if not front:
         return
+    offsets = ((3, 3), (3, -10), (-10, 3), (-10, -10))  # neighbours' numbers on different sides
     for i, r in enumerate(front, 1):
-        ax.annotate(str(i), (r["amortised_ms"], max(r[error], 1e-5)), fontsize=7, xytext=(3, 3),
+        ax.annotate(str(i), (r["amortised_ms"], max(r[error], 1e-5)), fontsize=7, xytext=offsets[i % 4],
                     textcoords="offset points", color="#000", weight="bold")
     key = "\n".join(f"{i}: {r['label']}" for i, r in enumerate(front, 1))
-    ax.text(0.01, 0.01, "Pareto front:\n" + key, transform=ax.transAxes, fontsize=6, va="bottom", ha="left",
-            color="#333", bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "#ccc"})
+    ax.text(1.02, 0.0, "Pareto front:\n" + key, transform=ax.transAxes, fontsize=6, va="bottom", ha="left",
+            color="#333", bbox={"facecolor": "white", "alpha": 0.9, "edgecolor": "#ccc"})  # beside the chart
 
 
 def charts(results: list[dict], folder: str) -> dict[str, str]:
@@ -75,7 +76,7 @@ def charts(results: list[dict], folder: str) -> dict[str, str]:
     colours = _colours(results)
     keys = list(groups(results))
     # error against time, one row per view, a column per reference
-    fig, axes = plt.subplots(len(keys), 2, figsize=(15.0, 5.4 * len(keys)), squeeze=False)
+    fig, axes = plt.subplots(len(keys), 2, figsize=(19.0, 5.4 * len(keys)), squeeze=False)
     for row, key in zip(axes, keys):
         rows = groups(results)[key]
         for ax, against in zip(row, ("truth", "single")):
@@ -151,9 +152,9 @@ def _split_panel(ax, key: tuple, rows: list[dict], region: str, colours: dict) -
     ax.set_title(f"{key[0]} ({key[1]}), {key[2][0]}×{key[2][1]}: the {region}")
     ax.grid(True, which="both", alpha=0.3)
     if unsplit:
-        ax.text(0.02, 0.98, f"not split: {', '.join(unsplit)} (their model is every order, which the "
-                "reference computes as the truth: all their error shows as numerical, in error_vs_time.png)",
-                transform=ax.transAxes, ha="left", va="top", fontsize=6.5, color="#555", wrap=True)
+        ax.text(0.02, 0.98, f"not split: {', '.join(unsplit)} as written\n(every order: the reference's model is "
+                "the truth,\nso its whole error is the port's; see error_vs_time.png)",
+                transform=ax.transAxes, ha="left", va="top", fontsize=6.5, color="#555")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="lower right")
     else:
