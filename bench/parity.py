@@ -85,13 +85,7 @@ SHRUNK = ("Nau3D leaves the sampler array tex1, which the compiler shrank to one
 ANIMATED = ("animated by a looping TimeSensor: the picture is the animation at the time since the project was "
             "loaded, which a window shot does not fix (Nau3D's clock starts seconds before the shot, a loaded "
             "machine's seconds)")
-RESIZED = ("a pass draws into a render target through an explicit viewport: Nau3D resizes the target to the "
-           "viewport's size in its window every frame (Pass::prepare), nauscat keeps the target's SIZE (a located "
-           "warning)", "tests/test_parity.py::test_a_render_target_drawn_through_a_viewport_says_how_nau3d_differs")
 EXPLAINED: dict[str, tuple[str, str]] = {
-    "barrel/textureModelDeferred.xml": RESIZED,
-    "barrel/textureModelInstancedPixelWriteMap.xml": RESIZED,
-    "depthbuffer/depthbuffer.xml": RESIZED,
     "testArrayOfTextures - 2/testArrayOfTextures.xml": SHRUNK,
     "testInterpolator/testInterpolator.xml": (
         ANIMATED, "tests/test_scripts.py::test_a_time_sensor_moves_a_scene_through_an_interpolator"),

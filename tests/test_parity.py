@@ -192,10 +192,10 @@ RT_VIEWPORT = """<?xml version="1.0"?>
 </project>"""
 
 
-def test_a_render_target_drawn_through_a_viewport_says_how_nau3d_differs(write_files, runtime_factory):
-    """A pass with a 16x16 render target and a viewport half the window wide: Nau3D resizes the target
-    to the viewport (4x8 here) every frame; nauscat keeps 16x16 and draws all of it, and says so,
-    located at the <viewport> tag."""
+def test_a_render_target_drawn_through_a_viewport_takes_the_viewports_size(write_files, runtime_factory):
+    """A pass with a 16x16 render target drawn through a viewport half the 8x8 window wide: as Nau3D's
+    Pass::prepare resizes the target to the viewport's absolute size, the target is 4x8 and all red;
+    the unused SIZE is a located warning at the <viewport> tag."""
     mlib = """
  <renderTargets><renderTarget name="rt"><SIZE width="16" height="16"/><CLEAR_VALUES r="0" g="0" b="1" a="1"/>
   <colors><color name="colour" internalFormat="RGBA"/></colors></renderTarget></renderTargets>""" + \
@@ -205,9 +205,34 @@ def test_a_render_target_drawn_through_a_viewport_says_how_nau3d_differs(write_f
                                                                 "void main() { c = vec4(1, 0, 0, 1); }\n"})
     (root / "p.xml").write_text(RT_VIEWPORT)
     project = nauscat.load(str(root / "p.xml"))
-    (w,) = [d for d in project.warnings if "resizes the render target" in d.message]
+    (w,) = [d for d in project.warnings if "takes the viewport's size" in d.message]
     assert "viewport 'half'" in w.message and "Pass::prepare" in w.message and w.location.line_col == (9, 5)
     rt = runtime_factory(project)
     colour = rt.render().read("L::colour")[..., :3]
-    assert colour.shape == (16, 16, 3)
-    assert (colour == (255, 0, 0)).all()
+    assert colour.shape == (8, 4, 3) and (colour == (255, 0, 0)).all()
+
+
+DEPTH_PROJECT = """<?xml version="1.0"?>
+<project name="T" width="4" height="4">
+ <assets><materialLibs><materialLib filename="lib.mlib"/></materialLibs></assets>
+ <pipelines><pipeline name="main">
+  <pass class="quad" name="fill"><renderTarget name="rt" fromLibrary="L"/><material name="show" fromLibrary="L"/></pass>
+  <pass class="quad" name="show"><texture name="depth" fromLibrary="L"/></pass>
+ </pipeline></pipelines>
+</project>"""
+
+
+def test_a_depth_texture_samples_as_luminance_as_in_nau3d(write_files, runtime_factory):
+    """Nau3D's context is a compatibility profile, where a depth texture samples as (d, d, d, 1)
+    (DEPTH_TEXTURE_MODE LUMINANCE); its depthbuffer project shows its depth grey that way. A quad at
+    z = 0 (NDC) writes depth 0.5: shown, every channel is 128, not (128, 0, 0)."""
+    mlib = """
+ <renderTargets><renderTarget name="rt"><SIZE width="4" height="4"/>
+  <colors><color name="colour" internalFormat="RGBA"/></colors><depth name="depth" internalFormat="DEPTH_COMPONENT24"/>
+ </renderTarget></renderTargets>""" + show_material("red.frag", "none", "").replace(
+        '<textures><texture name="none" UNIT="0">', "<!--").replace("</texture></textures>", "-->")
+    root = quad_project(write_files, mlib, (4, 4), {"red.frag": "#version 330\nout vec4 c;\n"
+                                                                "void main() { c = vec4(1, 0, 0, 1); }\n"})
+    (root / "p.xml").write_text(DEPTH_PROJECT)
+    out = runtime_factory(nauscat.load(str(root / "p.xml"))).render().read()[..., :3].astype(int)
+    assert np.abs(out - 128).max() <= 1, out[..., 0]

@@ -80,14 +80,14 @@ def load_pass(ctx: Context, c: Node, pipeline: m.Pipeline) -> m.Pass | None:
 
 def warn_viewport_resizes_target(ctx: Context, c: Node, p: m.Pass) -> None:
     """A pass with a render target and an explicit viewport: Nau3D's Pass::prepare sets the render
-    target's SIZE to the viewport's absolute size (a relative viewport: a fraction of the window)
-    every frame; nauscat keeps the target's SIZE and draws all of it."""
+    target's SIZE to the viewport's absolute size (a relative viewport: a fraction of the window),
+    and so does nauscat (the first such pass decides): the target's own SIZE is not used."""
     tags = {child.tag: child for child in c.children}
     view = tags.get("viewport") or tags.get("viewports")
     if "renderTarget" in tags and view is not None and p.viewport:
-        ctx.warn(f"pass '{p.full_name}' draws into a render target through viewport '{p.viewport}': Nau3D resizes "
-                 "the render target to the viewport's size in the window every frame (Pass::prepare); nauscat "
-                 "keeps the target's SIZE and draws all of it", view.loc)
+        ctx.warn(f"pass '{p.full_name}' draws into a render target through viewport '{p.viewport}': as Nau3D "
+                 "does (Pass::prepare), the render target takes the viewport's size in the window, not its SIZE",
+                 view.loc)
 
 
 # ------------------------------------------------------------------------------ common pass tags

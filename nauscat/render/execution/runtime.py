@@ -31,7 +31,7 @@ from ..resources.store import Resources
 from .passctx import PassContext
 from .sequence import PassRun, PipelineRun, Sequencer, runs_this_frame
 from ..resources.uniforms import DrawContext
-from .views import Views
+from .views import Views, viewport_target_sizes
 
 
 def check_consent(project: m.Project, allow_scripts: bool) -> None:
@@ -127,6 +127,7 @@ class Runtime:
         self.uniform_bytes: dict[int, bytes] = {}
         self.sampled: set[int] = set()  # ids of textures sampled since the last memory barrier
         self.views = Views(self.size, self.viewports, self.cameras, self.renderer_values)
+        self.resources.resized = viewport_target_sizes(project, self.views)  # as Nau3D's Pass::prepare
         self.passes = PassContext(self)  # what pass classes execute with
         self.sequencer = Sequencer(self, self._execute)
         self._script_host = None

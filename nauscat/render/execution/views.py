@@ -72,3 +72,16 @@ class Views:
         distance = math.sqrt(sum(x * x for x in cam.values["POSITION"][:3])) if cam else 0.0
         return tuple(mp.condition.holds(distance, self.renderer_values) if mp.condition else True
                      for mp in p.material_maps)
+
+
+def viewport_target_sizes(project, views: "Views") -> dict[str, tuple[int, int]]:
+    """Render targets that a pass draws through an explicit viewport, and their size: the viewport's
+    size in the output, as Nau3D's Pass::prepare sets the target's SIZE to it (the first such pass of
+    the project decides)."""
+    sizes: dict[str, tuple[int, int]] = {}
+    for pipeline in project.pipelines:
+        for p in pipeline.passes:
+            if p.render_target and p.viewport and p.viewport in views.viewports and p.render_target not in sizes:
+                w, h = views.viewport_values(p.viewport)["ABSOLUTE_SIZE"]
+                sizes[p.render_target] = (max(1, int(w)), max(1, int(h)))
+    return sizes

@@ -1,6 +1,6 @@
 """The OpenGL calls moderngl does not wrap, called through the context's own function loader
 (glcontext's `load` for a standalone context, moderngl's DefaultLoader for a window's: the entry
-points moderngl itself uses): the blend colour, sample shading and
+points moderngl itself uses): the blend colour, sample shading, a depth texture's swizzle and
 indexed viewports (several viewports in one pass, for gl_ViewportIndex). Nothing else goes around
 moderngl."""
 from __future__ import annotations
@@ -13,6 +13,23 @@ _FLOAT4 = ctypes.CFUNCTYPE(None, ctypes.c_float, ctypes.c_float, ctypes.c_float,
 _FLOAT1 = ctypes.CFUNCTYPE(None, ctypes.c_float)
 _ENUM = ctypes.CFUNCTYPE(None, ctypes.c_uint)
 _INDEXED_RECT = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_float, ctypes.c_float, ctypes.c_float, ctypes.c_float)
+
+
+_TEX_PARAM = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int)
+GL_TEXTURE_SWIZZLE_G, GL_TEXTURE_SWIZZLE_B, GL_TEXTURE_SWIZZLE_A = 0x8E43, 0x8E44, 0x8E45
+GL_RED, GL_ONE = 0x1903, 1
+
+
+def depth_as_luminance(ctx, texture) -> bool:
+    """Make a depth texture sample as (d, d, d, 1), as a compatibility-profile context does by default
+    (DEPTH_TEXTURE_MODE LUMINANCE; Nau3D runs one), through glTextureParameteri's swizzle (moderngl
+    refuses a depth texture's swizzle). False where the driver lacks the call."""
+    call = gl_function(ctx, _TEX_PARAM, "glTextureParameteri")
+    if call is None:
+        return False
+    for channel, source in ((GL_TEXTURE_SWIZZLE_G, GL_RED), (GL_TEXTURE_SWIZZLE_B, GL_RED), (GL_TEXTURE_SWIZZLE_A, GL_ONE)):
+        call(texture.glo, channel, source)
+    return True
 
 
 def proc_address(ctx, name: str) -> int:

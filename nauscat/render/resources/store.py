@@ -16,6 +16,7 @@ from . import glslcompat, shaders as glsl
 from .glslpp import check_expansion
 from .formats import colour_format
 from . import textures
+from ..gl.glext import depth_as_luminance
 from ..gl.glstate import COMPARE
 from ...geometry.transforms import model_matrix
 
@@ -88,6 +89,8 @@ class Resources:
         self.files_read: list[str] = []  # shaders and their includes, images, models: for capture hashes
         self.max_3d = int(ctx.info.get("GL_MAX_3D_TEXTURE_SIZE", 256))
         self.max_layers = int(ctx.info.get("GL_MAX_ARRAY_TEXTURE_LAYERS", 256))
+        # targets a pass draws through an explicit viewport: the viewport's size (Runtime sets it)
+        self.resized: dict[str, tuple[int, int]] = {}
         self.absent_textures: set[int] = set()  # a model's missing texture: bound neutral, not in TEXTURE_COUNT
         self.mipmapped: set[int] = set()  # ids of the textures made with a mip chain (valueof TEXTURE LEVELS)
         self._quad: SceneItem | None = None
@@ -198,7 +201,7 @@ class Resources:
         rt = self.project.render_target(rt_qname)
         if rt is None:
             raise LoadError(f"render target '{rt_qname}' is not defined")
-        w, h = self.output_size if rt.follows_output else rt.size
+        w, h = self.resized.get(rt_qname) or (self.output_size if rt.follows_output else rt.size)
         self.check_size(w, h, rt.loc)
         if rt.values["LAYERS"] > 1:
             colours, depth, fbo = textures.layered_target(self, rt, w, h)
@@ -215,6 +218,7 @@ class Resources:
             if rt.depth.internal_format == "DEPTH32F_STENCIL8":
                 self.warn("DEPTH32F_STENCIL8 is made as a 24-bit depth texture without stencil", rt.depth.loc)
             dtex = self.ctx.depth_texture((w, h))
+            depth_as_luminance(self.ctx, dtex)  # (d, d, d, 1) as in Nau3D's compatibility profile
             self.textures[rt.depth.name] = dtex
             depth = (rt.depth.name, dtex)
         try:
