@@ -98,7 +98,14 @@ def case_model(tmp: Path, rng):
     proj.mkdir()
     tri = b"".join(struct.pack("<3f", *v) for v in ((0, 0, 0), (1, 0, 0), (0, 1, 0)))
     (tmp / "x.bin").write_bytes(tri)
-    kind = rng.choice(["outside", "fifo", "link", "inside", "ply"])
+    kind = rng.choice(["outside", "fifo", "link", "inside", "ply", "bomb"])
+    if kind == "bomb":  # a header claiming 10^8 or more vertices, in 200 bytes
+        n = rng.choice([10 ** 8, 2 * 10 ** 8, 2 ** 31 - 1])
+        (proj / "m.ply").write_bytes(PLY.split("element face")[0].replace("format ascii", "format binary_little_endian")
+                                     .replace("element vertex 3", f"element vertex {n}").encode()
+                                     + b"element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                     + bytes(36))
+        return ["render", _scene_project(proj, "m.ply"), "-o", tmp / "o.png"], None
     if kind == "ply":
         (proj / "m.ply").write_text(PLY.format(i=rng.choice([3, 99999999, 2 ** 31 - 1, -5])))
         return ["render", _scene_project(proj, "m.ply"), "-o", tmp / "o.png"], None

@@ -406,3 +406,29 @@ def test_validate_reads_the_models_a_render_would(tmp_path):
         r = cli(command[0], proj / "p.xml", *command[1:])
         assert_clean_refusal(r)
         assert "m.ply" in r.stderr and "Assimp crashed" in r.stderr and "OpenGL driver" not in r.stderr
+
+
+BOMB_CHECK = """
+import resource, sys
+from nauscat.errors import LoadError
+from nauscat.files import Access
+from nauscat.geometry.models import load_model
+access = Access(sys.argv[1])
+try:
+    load_model(sys.argv[1] + "/bomb.ply", lambda p, w: access.read(p, w + " file"))
+except LoadError as exc:
+    print(exc.errors[0].message)
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024)
+"""
+
+
+def test_a_model_header_cannot_make_assimp_exhaust_memory(tmp_path):
+    """A 200-byte PLY claiming 2*10^8 vertices made Assimp take 2.3 GB; its child is bounded by the
+    memory limit now (measured in a fresh process: its children's peak), and the model is an error."""
+    header = ("ply\nformat binary_little_endian 1.0\nelement vertex 200000000\nproperty float x\nproperty float y\n"
+              "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n")
+    (tmp_path / "bomb.ply").write_bytes(header.encode() + bytes(36))
+    r = subprocess.run([sys.executable, "-c", BOMB_CHECK, str(tmp_path)], capture_output=True, text=True, timeout=60,
+                       cwd=REPO, env=dict(os.environ, NAUSCAT_MAX_MEMORY=str(256 << 20), PYTHONPATH=str(REPO)))
+    message, peak = r.stdout.strip().splitlines()
+    assert "bomb.ply" in message and int(peak) < (256 + 200) << 20, (message, int(peak) >> 20)

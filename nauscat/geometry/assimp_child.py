@@ -86,13 +86,25 @@ def _node(node) -> dict:
             "mesh_indices": [int(i) for i in node.mesh_indices], "children": [_node(c) for c in node.children]}
 
 
-def main(folder: str, name: str, flags: int) -> None:
+def _bound_memory(budget: int) -> None:
+    """At most `budget` bytes more address space than the process holds now (its libraries loaded):
+    a model whose header claims 10^8 vertices makes Assimp's allocation fail, not the machine's."""
+    import resource
+
+    with open("/proc/self/status") as fh:
+        size = next((int(line.split()[1]) * 1024 for line in fh if line.startswith("VmSize:")), 0)
+    if size and budget > 0:
+        resource.setrlimit(resource.RLIMIT_AS, (size + budget, resource.getrlimit(resource.RLIMIT_AS)[1]))
+
+
+def main(folder: str, name: str, flags: int, budget: int = 0) -> None:
     confined = _confine(folder)
     os.environ["OPENBLAS_NUM_THREADS"] = "1"
     import assimp_py as ai
     import numpy  # noqa: F401 - loaded before the chroot
 
     json.dumps({})  # the encoder's modules, too
+    _bound_memory(budget)
     path = os.path.join(folder, name)
     if confined:
         try:
@@ -105,6 +117,8 @@ def main(folder: str, name: str, flags: int) -> None:
     blob: list = []
     try:
         scene = ai.import_file(path, flags)
+    except MemoryError:
+        header["error"] = "it needs more memory than the limit (NAUSCAT_MAX_MEMORY) allows"
     except Exception as exc:  # the binding raises RuntimeError with Assimp's reason
         header["error"] = str(exc).replace(path, name)
     else:

@@ -11,6 +11,8 @@ its vertices segfaults it) or make it open files the model names. So:
   and those files, confined to it where the kernel allows (a user namespace and chroot), and ending
   with its parent;
 - what comes back is checked (array sizes, indices within the vertices) before it is used;
+- the child may take at most the memory limit (NAUSCAT_MAX_MEMORY) beyond what its libraries hold
+  (RLIMIT_AS): a header claiming 10^8 vertices makes Assimp's allocation fail, not the machine;
 - a crash, a time-out (MODEL_SECONDS) or a refusal is a located model error, never the caller's death.
 
 Where the child cannot confine itself, the formats whose references nauscat does not rewrite (Ogre's
@@ -33,12 +35,14 @@ from typing import Callable
 import numpy as np
 
 from ..errors import LoadError, Location
+from ..limits import memory_limit
 
 MODEL_SECONDS = 60  # wall-clock seconds Assimp may take for one model
 UNCONFINED_REFUSED = (".mesh", ".md3", ".md5mesh", ".irr", ".lws", ".x3d", ".blend")
 # the child's file is run by path: importing the nauscat package would start numpy's threads, and a
 # process with threads cannot make a user namespace
-_BOOT = "import runpy, sys; runpy.run_path(sys.argv[1])['main'](sys.argv[2], sys.argv[3], int(sys.argv[4]))"
+_BOOT = ("import runpy, sys; runpy.run_path(sys.argv[1])['main'](sys.argv[2], sys.argv[3], int(sys.argv[4]), "
+         "int(sys.argv[5]))")
 _DTYPES = {"<f4": np.float32, "<u4": np.uint32}
 
 
@@ -62,8 +66,9 @@ def read_scene(path: str, data: bytes, flags: int, read: Callable[[str, str], by
     if code < 0:
         sig = -code
         sname = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else str(sig)
-        raise LoadError(f"model {path}: Assimp crashed reading it (signal {sig}, {sname}): the file is malformed; "
-                        "nothing of it was used", where)
+        raise LoadError(f"model {path}: Assimp crashed reading it (signal {sig}, {sname}): the file is malformed, "
+                        "or needs more memory than the limit (NAUSCAT_MAX_MEMORY) allows; nothing of it was used",
+                        where)
     header, blob = _split(out, path)
     if "error" in header:
         reason = str(header["error"]) if quotable else (
@@ -81,7 +86,7 @@ def _run_child(folder: str, name: str, flags: int, path: str) -> tuple[bytes, in
     env = {k: v for k, v in os.environ.items() if k in ("PATH", "LANG", "LC_ALL", "HOME")}
     env["OPENBLAS_NUM_THREADS"] = "1"
     try:
-        proc = subprocess.run([sys.executable, "-I", "-c", _BOOT, child, folder, name, str(flags)],
+        proc = subprocess.run([sys.executable, "-I", "-c", _BOOT, child, folder, name, str(flags), str(memory_limit())],
                               stdin=subprocess.DEVNULL, capture_output=True, timeout=MODEL_SECONDS, env=env,
                               cwd=folder)
     except subprocess.TimeoutExpired:
