@@ -24,21 +24,21 @@ PROJECTS = REPO / "projects"
 # the files' text by the test itself
 EXTENSIONS = {
     "demo/earth.xml": {"include": 1},
-    "earth-from-space/bruneton.xml": {"height-one": 1, "include": 31},
+    "earth-from-space/bruneton.xml": {"height-one": 1, "include": 31, "quad-camera": 1, "quad-light": 1},
     "earth-from-space/fixed.xml": {"include": 6},
     "earth-from-space/gpugems-stars.xml": {"include": 13},
     "earth-from-space/gpugems.xml": {"include": 13},
-    "earth-from-space/hillaire.xml": {"include": 13},
+    "earth-from-space/hillaire.xml": {"include": 13, "quad-camera": 5, "quad-light": 2},
     "earth-from-space/nau.xml": {"include": 6},
-    "earth-from-space/reference.xml": {"include": 2},
+    "earth-from-space/reference.xml": {"include": 2, "quad-camera": 3, "quad-light": 1},
     "earth-from-space/unity-perpixel.xml": {"include": 8},
     "earth-from-space/unity.xml": {"include": 16},
-    "sunrise/bruneton.xml": {"height-one": 1, "include": 31},
+    "sunrise/bruneton.xml": {"height-one": 1, "include": 31, "quad-camera": 1, "quad-light": 1},
     "sunrise/fixed.xml": {"include": 6},
     "sunrise/gpugems-stars.xml": {"include": 13},
     "sunrise/gpugems.xml": {"include": 13},
-    "sunrise/hillaire.xml": {"include": 13},
-    "sunrise/reference.xml": {"include": 2},
+    "sunrise/hillaire.xml": {"include": 13, "quad-camera": 5, "quad-light": 2},
+    "sunrise/reference.xml": {"include": 2, "quad-camera": 3, "quad-light": 1},
     "sunrise/unity-perpixel.xml": {"include": 8},
     "sunrise/unity-r10.xml": {"include": 16},
     "sunrise/unity.xml": {"include": 16},
@@ -65,7 +65,8 @@ def test_validate_nau3d_lists_exactly_the_projects_extensions(name):
         line = Path(c.location.path).read_text().splitlines()[c.location.line_col[0] - 1]
         assert line[c.location.line_col[1] - 1:].startswith(
             {"sweep": "sweep", "camera-side": "camera", "size-output": "size", "include": "#include",
-             "height-one": "height", "rt-size": "component"}[c.kind]), (c, line)
+             "height-one": "height", "rt-size": "component", "quad-camera": "valueof",
+             "quad-light": "valueof"}[c.kind]), (c, line)
 
 
 def test_validate_nau3d_on_the_nau_port(capsys):
@@ -172,6 +173,26 @@ def test_export_feeds_render_target_sizes_from_attributes(runtime_factory, tmp_p
     assert all(v.type == "RENDERER" and v.dtype == "IVEC2" for v in fed)
     assert np.array_equal(_render(runtime_factory, PROJECTS / name, pipeline),
                           _render(runtime_factory, Path(target), pipeline))
+
+
+@pytest.mark.parametrize("scene, camera, light", [("earth-from-space", "Globe", "Sun"), ("sunrise", "Ground", "SunRising")])
+def test_export_sets_the_camera_and_names_the_light_of_a_quad_pass(runtime_factory, tmp_path, scene, camera, light):
+    """Nau3D's quad pass sets no camera or lights: the export puts a default pass with the quad pass's
+    camera before it (drawing an empty scene) and names the light its material reads in the pipeline
+    Nau3D runs; nauscat draws the export as the original, and validate --nau3d finds nothing left."""
+    project = nauscat.load(str(PROJECTS / scene / "reference.xml"))
+    target, notes = export_nau3d(project, str(tmp_path / "out"), size=(48, 48))
+    exported = nauscat.load(target)
+    assert find_constructs(exported) == []
+    passes = exported.get_pipeline(project.active_pipeline).passes
+    assert [(p.pass_class, p.camera, p.scenes) for p in passes[:2]] == [
+        ("default", camera, ("nauscat (empty)",)), ("quad", camera, ())]
+    assert not exported.scenes["nauscat (empty)"].geometries
+    lights = [v for v in exported.material("Reference::reference").values if v.type == "LIGHT"]
+    assert [(v.context, v.id) for v in lights] == [(light, 0)]
+    assert sum("sets camera" in n.message for n in notes) == len(exported.pipelines)
+    assert np.array_equal(_render(runtime_factory, PROJECTS / scene / "reference.xml", project.active_pipeline, (48, 48)),
+                          _render(runtime_factory, Path(target), project.active_pipeline, (48, 48)))
 
 
 def test_export_refuses_what_it_cannot_carry_located(write_files, capsys):

@@ -13,6 +13,12 @@ Checked against Nau3D's source (github.com/Nau3D/nau) and its GLUT demo on this 
 - `attributeValues.cpp` `AttributeValues::getProp` returns a UIVEC2 property from its UIVEC3 table
   (`m_UInt3Props`), where a render target's SIZE (UIVEC2) never is: a uniform fed from RENDER_TARGET
   SIZE reads (0, 0) in Nau3D, whatever the target (a shader dividing gl_FragCoord by it gets inf);
+- `passQuad.cpp` `PassQuad::prepare` sets neither the pass's camera nor its lights (`Pass::prepare`'s
+  setupCamera/setupLights), and `Pass::restore` removes a pass's lights when it ends: in a quad pass
+  CAMERA CURRENT is the camera an earlier pass set (null on the first frame when none did: Nau3D
+  crashes in `GLUniform::setValues`), with the inverse projection it had when last set up
+  (`Camera::updateProjection` rebuilds no inverses when the window's size changes), and LIGHT CURRENT
+  is Nau3D's default light;
 - `glProgram.cpp` hands each shader file to the compiler as it is: there is no `#include`;
 - a map's `cameraOutside=`/`cameraInside=` and a constant's `sweep=`/`sweepGroup=` are attributes
   Nau3D never asks for: the map applies wherever the camera is, the sweep is dropped;
@@ -49,6 +55,14 @@ KINDS = {
                 "table, which holds no render target SIZE",
                 "export feeds it from a RENDERER IVEC2 attribute holding the size of the target the material's passes "
                 "write"),
+    "quad-camera": ("Nau3D's quad pass sets no camera: CAMERA CURRENT is the camera an earlier pass set, null on the "
+                    "first frame when none did (Nau3D crashes, SIGSEGV in GLUniform::setValues), its inverse "
+                    "projection stale",
+                    "export puts a default pass with the pass's camera and that camera's viewport (drawing an empty "
+                    "scene) before it"),
+    "quad-light": ("Nau3D's quad pass sets no lights (and every other pass removes its own): LIGHT CURRENT is "
+                   "Nau3D's default light",
+                   "export names the light of the passes that draw the material"),
     "frame-count": ("Nau3D counts frames once for the whole run (FRAME_COUNT), nauscat from 0 in each pipeline of "
                     "a RUN_ALL sequence: in a pipeline after the first, Nau3D runs this pass on other frames",
                     "export keeps it: plain Nau3D has no per-pipeline frame count"),
@@ -89,7 +103,7 @@ def find_constructs(project: m.Project) -> list[Construct]:
     for path, lib in own_libraries(project).items():
         found += _library_file(read_file(path), lib)
     found += _includes(project)
-    return found
+    return found + _quad_current(project)
 
 
 def _children(node: Node | None, *tags: str) -> list[Node]:
@@ -142,6 +156,30 @@ def _library_file(root: Node, lib: m.MaterialLib) -> list[Construct]:
             if v.get("type") == "RENDER_TARGET" and v.get("component") == "SIZE":
                 found.append(Construct("rt-size", f"uniform '{v.get('uniform')}' of material '{mat.get('name')}' "
                                        "from RENDER_TARGET SIZE", v.attr_loc("component")))
+    return found
+
+
+def _quad_current(project: m.Project) -> list[Construct]:
+    """The CAMERA and LIGHT CURRENT values of the materials quad passes draw, each once. A quad pass
+    right after a scene pass with its camera (what the export writes) has its camera."""
+    found, seen = [], set()
+    for pl in project.pipelines:
+        for i, p in enumerate(pl.passes):
+            if p.pass_class != "quad":
+                continue
+            before = pl.passes[i - 1] if i else None
+            has_camera = (before is not None and before.pass_class == "default" and p.camera is not None
+                          and before.camera == p.camera)
+            for q in [getattr(p.data, "material", None), *(mp.to_material for mp in p.material_maps)]:
+                mat = project.material(q) if q else None
+                for v in mat.values if mat else []:
+                    if v.context != "CURRENT" or v.type not in ("CAMERA", "LIGHT") or (v.type == "CAMERA" and has_camera):
+                        continue
+                    key = (v.type, v.loc.path, v.loc.line_col)
+                    if key not in seen:
+                        seen.add(key)
+                        found.append(Construct(f"quad-{v.type.lower()}", f"uniform '{v.uniform}' of material '{q}' "
+                                               f"from {v.type} CURRENT, drawn by quad pass '{p.full_name}'", v.loc))
     return found
 
 

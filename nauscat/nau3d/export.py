@@ -26,6 +26,7 @@ from ..project import model as m
 from .constructs import library_paths
 
 STAGE_SUFFIX = {"vs": "vert", "tc": "tesc", "te": "tese", "gs": "geom", "ps": "frag", "cs": "comp"}
+EMPTY_SCENE = "nauscat (empty)"  # the scene the camera-setup passes draw: nothing
 CUBE_FACES = ("filePosX", "fileNegX", "filePosY", "fileNegY", "filePosZ", "fileNegZ")
 
 
@@ -105,8 +106,10 @@ class Exporter:
         if self.pipeline and pipelines is not None:
             pipelines.set("default", self.pipeline)  # the one Nau3D runs
         for pl in root.iterfind("pipelines/pipeline"):
-            for ps in pl.iterfind("pass"):
+            for ps in list(pl.iterfind("pass")):
                 self._maps(pl.get("name"), ps)
+                self._camera_setup(pl.get("name"), ps)
+        self._empty_scene(root)
         _write(tree, target)
 
     def _refuse_files(self, root, path: str) -> None:
@@ -148,6 +151,7 @@ class Exporter:
         root = tree.getroot()
         self._render_targets(root, path)
         self._target_sizes(root, path)
+        self._quad_lights(root, path)
         self._textures(root, path)
         for sh in root.iterfind("shaders/shader"):
             self._shader(root.get("name"), sh, path)
@@ -217,6 +221,74 @@ class Exporter:
                 self.note(f"material '{mat.get('name')}': uniform '{v.get('uniform')}' from RENDERER '{attr}' "
                           f"({size[0]}, {size[1]}), the size of '{target}' (Nau3D reads RENDER_TARGET SIZE as (0, 0))",
                           loc)
+
+    def _quad_lights(self, root, path: str) -> None:
+        """Nau3D's PassQuad::prepare sets no lights, and every other pass removes its own when it ends
+        (Pass::restore): in a quad pass LIGHT CURRENT reads Nau3D's default light. The export names the
+        light the passes that draw the material have (left as it is, with a note, where they differ)."""
+        lib = root.get("name")
+        for mat in root.iterfind("materials/material"):
+            passes = self._drawn_by(f"{lib}::{mat.get('name')}")
+            if not any(p.pass_class == "quad" for p in passes):
+                continue
+            for v in mat.iterfind("shader/values/valueof"):
+                if v.get("type") != "LIGHT" or v.get("context", "CURRENT") != "CURRENT":
+                    continue
+                index = int(v.get("id", "0"))
+                named = {p.lights[index] if index < len(p.lights) else None for p in passes}
+                loc = Location.at(path, v.sourceline)
+                if len(named) != 1 or None in named:
+                    self.note(f"material '{mat.get('name')}': uniform '{v.get('uniform')}' left reading LIGHT CURRENT "
+                              f"(a quad pass in Nau3D sets no light): its passes have {sorted(map(str, named))}", loc)
+                    continue
+                v.set("context", next(iter(named)))  # id kept: Nau3D reads a named light's DIRECTION wrong without it
+                self.note(f"material '{mat.get('name')}': uniform '{v.get('uniform')}' from LIGHT '{v.get('context')}', "
+                          "its quad pass's (a quad pass in Nau3D sets no light)", loc)
+
+    def _camera_setup(self, pipeline: str, node) -> None:
+        """Nau3D's PassQuad::prepare does not set the pass's camera either: CAMERA CURRENT reads the camera an
+        earlier pass set (none on the first frame: Nau3D crashes in GLUniform::setValues), and a camera
+        only a quad pass names keeps the inverse projection it had at load (Camera::updateProjection does
+        not rebuild the inverses when the window's size changes). Before such a quad pass the export puts
+        a default pass with its camera and that camera's viewport, which draws nothing and clears nothing:
+        it makes the camera current and rebuilds its matrices (Pass::setupCamera, Camera::setViewport)."""
+        from lxml import etree
+
+        if node.get("class") != "quad" or node.find("camera") is None:
+            return
+        p = next(x for x in self.project.get_pipeline(pipeline).passes if x.name == node.get("name"))
+        drawn = [getattr(p.data, "material", None), *(mp.to_material for mp in p.material_maps)]
+        mats = [self.project.material(q) for q in drawn if q]
+        if not any(v.type == "CAMERA" and v.context == "CURRENT" for mat in mats if mat for v in mat.values):
+            return
+        setup = etree.Element("pass", {"class": "default", "name": f"{node.get('name')} (nauscat: camera)"})
+        etree.SubElement(etree.SubElement(setup, "scenes"), "scene", name=EMPTY_SCENE)
+        etree.SubElement(setup, "camera", name=p.camera)
+        viewport = self.project.cameras[p.camera].values.get("viewport")
+        if viewport:
+            etree.SubElement(setup, "viewport", name=viewport)
+        for tag in ("COLOR_CLEAR", "DEPTH_CLEAR"):
+            etree.SubElement(setup, tag, value="false")
+        setup.tail = node.tail
+        node.addprevious(etree.Comment(f" nauscat export: the pass below sets camera '{p.camera}' for quad pass "
+                                       f"'{node.get('name')}' (a quad pass in Nau3D sets no camera) "))
+        node.getprevious().tail = node.tail
+        node.addprevious(setup)
+        self.note(f"pass '{pipeline}#{node.get('name')}': a default pass before it sets camera '{p.camera}' (a quad "
+                  "pass in Nau3D sets no camera)", Location.at(self.project.path, node.sourceline))
+
+    @staticmethod
+    def _empty_scene(root) -> None:
+        """The empty scene of the camera-setup passes (`_camera_setup`), where one of them is written."""
+        from lxml import etree
+
+        if root.find(f".//pass/scenes/scene[@name='{EMPTY_SCENE}']") is None:
+            return
+        scenes = root.find("assets/scenes")
+        if scenes is None:
+            scenes = etree.SubElement(root.find("assets"), "scenes")
+        el = etree.SubElement(scenes, "scene", name=EMPTY_SCENE)
+        el.addprevious(etree.Comment(" nauscat export: drawn by the camera-setup passes: nothing "))
 
     def _size_attributes(self, root) -> None:
         """The RENDERER IVEC2 attributes `_target_sizes` refers to, in the project's <attributes>."""
