@@ -84,14 +84,21 @@ if __name__ == "__main__":
 """
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL, signal.SIGINT])
-def test_a_studys_pool_workers_end_with_their_parent(tmp_path, sig):
+REFERENCE_POOL = POOL_SCRIPT.replace("from nauscat.studies.common import worker_init",
+                                    "from nauscat.lifetime import pool_worker_init as worker_init").replace(
+    "initargs=(1, os.getpid())", "initargs=(os.getpid(),)")
+
+
+@pytest.mark.parametrize("sig,script", [(signal.SIGTERM, POOL_SCRIPT), (signal.SIGKILL, POOL_SCRIPT),
+                                        (signal.SIGINT, POOL_SCRIPT), (signal.SIGKILL, REFERENCE_POOL)],
+                         ids=["bench-SIGTERM", "bench-SIGKILL", "bench-SIGINT", "reference-SIGKILL"])
+def test_a_studys_pool_workers_end_with_their_parent(tmp_path, sig, script):
     """The studies' pools (bench, stability, --error-budget, reference) start their workers with
     worker_init: killed, terminated or interrupted, the parent leaves no worker and no resource
     tracker running (issue 26, part 5)."""
-    script = tmp_path / "pool.py"
-    script.write_text(POOL_SCRIPT)
-    proc = subprocess.Popen([sys.executable, str(script)], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    path = tmp_path / "pool.py"
+    path.write_text(script)
+    proc = subprocess.Popen([sys.executable, str(path)], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, env=dict(os.environ, PYTHONPATH=str(REPO)))
     assert proc.stdout.readline().strip() == "ready"
     deadline = time.monotonic() + 30
