@@ -245,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
 
     b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes (--quick: "
-                         "about 100 s of CPU time with nothing cached, 2 min on two cores shared with other "
+                         "about 80 s of CPU time with nothing cached, 1.5 min on two cores shared with other "
                          "work; the full sweep 10-20 min)")
     b.add_argument("--scene", default="all", metavar="SCENE",
                    help="which scene folder's sky-filling view to measure: a folder of --projects whose methods "

@@ -332,6 +332,7 @@ def references_for(configs: list[Config], quick: bool = False, progress=True,
     declared, refs, keys, seen = {}, [], [], {}
     bar = bar_of(progress, len(configs), "bench")
     bar.stage("references")
+    truths.warm_views(dict.fromkeys((c.project, c.pipeline, c.size) for c in configs), quick, options, bar)
     for cfg in configs:
         if cfg.project not in declared:
             declared[cfg.project] = options.load(cfg.project, only_defined=True)

@@ -25,6 +25,7 @@ from .common import erode
 
 EDGE = 2  # pixels left out at every edge between kinds
 RESOLUTION = None  # the multiple-scattering grid (None: the reference's default; tests set a coarser one)
+SMALL_IN_PROCESS = 64 * 64  # pixels up to which a reference is computed in this process (a pool costs more)
 
 
 @dataclass(frozen=True)
@@ -79,25 +80,78 @@ def resolution(quick: bool = False):
     return multiple.Resolution().coarse() if quick else None
 
 
-def _array(project, pipeline: str, size, orders, ground: bool | None, grid=None) -> str:
-    """The .npz of one reference (computed on first use)."""
-    from .reference import atmosphere_key, atmosphere_of, reference_image, view_of
+def array_path(project, pipeline: str, size, orders, ground: bool | None, grid=None):
+    """Where the .npz of one reference is cached (the view, the atmosphere, the model, the code)."""
+    from .reference import atmosphere_key, atmosphere_of, view_of
 
     camera, light = view_of(project, pipeline)
-    atm = atmosphere_of(project)
-    key = _digest(atmosphere_key(atm), [camera.values[k] for k in ("POSITION", "VIEW", "UP", "FOV")],
+    key = _digest(atmosphere_key(atmosphere_of(project)), [camera.values[k] for k in ("POSITION", "VIEW", "UP", "FOV")],
                   light.values["DIRECTION"], list(size), orders, ground, repr(grid),
                   cache.code_version("physics/*.py", "studies/reference.py"))
-    path = cache.cache_dir() / f"truth-{key}.npz"
+    return cache.cache_dir() / f"truth-{key}.npz"
+
+
+def _array(project, pipeline: str, size, orders, ground: bool | None, grid=None) -> str:
+    """The .npz of one reference (computed on first use)."""
+    from .reference import reference_image
+
+    path = array_path(project, pipeline, size, orders, ground, grid)
     if not path.exists():
         kw = {"orders": orders, "resolution": grid}
         if ground is not None:
             kw["ground"] = ground
+        if size[0] * size[1] <= SMALL_IN_PROCESS:
+            kw["workers"] = 1  # a small image: in this process, not a pool started for it
         image = reference_image(project, pipeline, tuple(size), **kw)
         tmp = path.with_suffix(".tmp.npz")
         np.savez(tmp, radiance=image.radiance, kind=image.kind, uncertainty=image.uncertainty)
         tmp.replace(path)
     return str(path)
+
+
+def _warm_one(job) -> str:
+    path, defines, options, pipeline, size, orders, ground, grid = job
+    return _array(options.load(path, dict(defines), only_defined=True), pipeline, size, orders, ground, grid)
+
+
+def warm(jobs: list[tuple], workers: int | None = None, bar=None) -> None:
+    """Compute the missing small references of `jobs` ((project path, defines, LoadOptions, pipeline,
+    size, orders, ground, grid), each computed in one process) side by side in a pool, one reference
+    per worker at a time: a quick study's references together instead of one after the other."""
+    import concurrent.futures as cf
+    import multiprocessing as mp
+    import os
+
+    from .common import worker_init
+
+    if not jobs:
+        return
+    workers = workers or min(len(jobs), os.cpu_count() or 1)
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                initializer=worker_init, initargs=(1, os.getpid())) as pool:
+        for fut in cf.as_completed([pool.submit(_warm_one, job) for job in jobs]):
+            fut.result()
+            if bar is not None:
+                bar.step("reference")
+
+
+def warm_views(views, quick: bool, options, bar) -> None:
+    """The truth and single-scattering references of each (project path, pipeline, size) as written
+    (with the user's options), computed side by side when they are small (warm); larger ones are left
+    to references(), one by one with their own pools."""
+    grid = resolution(quick)
+    jobs, paths = [], set()
+    for project, pipeline, size in views:
+        if size[0] * size[1] > SMALL_IN_PROCESS:
+            continue
+        declared = options.load(project, only_defined=True)
+        for orders, ground in ((None, None), (1, False)):
+            path = array_path(declared, pipeline, size, orders, ground, grid)
+            if not path.exists() and path not in paths:
+                paths.add(path)
+                jobs.append((project, (), options, pipeline, size, orders, ground, grid))
+    bar.add(len(jobs))
+    warm(jobs, bar=bar)
 
 
 def references(declared, configured, pipeline: str, size, model_reference: bool = True, quick: bool = False,
