@@ -35,8 +35,10 @@ PORTS = [("earth-from-space/nau.xml", ("globe", "close", "limb")),
          # the other shipped projects, their default view
          ("earth-from-space/fixed.xml", ("globe",)), ("earth-from-space/unity-perpixel.xml", ("globe",)),
          ("sunrise/unity-perpixel.xml", ("rising",)), ("demo/earth.xml", ("perpixel",)),
-         ("earth-from-space/hillaire.xml", ("globe",)), ("earth-from-space/bruneton.xml", ("globe",)),
-         ("earth-from-space/reference.xml", ("globe",))]
+         # the LUT ports and the GPU reference, in the three views of the scene
+         ("earth-from-space/hillaire.xml", ("globe", "close", "limb")),
+         ("earth-from-space/bruneton.xml", ("globe", "close", "limb")),
+         ("earth-from-space/reference.xml", ("globe", "close", "limb"))]
 # Nau3D's stdout is a pipe: line-buffer it (stdbuf) so that its log is whole when shot.sh ends it
 STDBUF = ["stdbuf", "-oL", "-eL"] if shutil.which("stdbuf") else []
 # Nau3D's own harmless error: GLRenderTarget::addDepthTarget detaches the default depth before binding its
