@@ -413,7 +413,7 @@ def test_array_of_image_textures_binds_consecutive_image_units(runtime_factory):
     path = CORPUS / "testArrayOfTextures - 3" / "testArrayOfTextures.xml"
     project = nauscat.load(str(path))
     show = project.libraries["Test"].materials["showTextures"]
-    assert show.image_arrays == [(6, 2), (0, 2)]
+    assert list(show.image_arrays) == [(6, 2), (0, 2)]  # a frozen model holds tuples
     assert [(b.unit, b.texture) for b in show.images] == [(6, "Test::T1_0"), (7, "Test::T1_1"), (0, "Test::T2_0"),
                                                           (1, "Test::T2_1")]
     rt = runtime_factory(project, size=(64, 32))

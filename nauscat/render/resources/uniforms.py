@@ -79,10 +79,11 @@ class DrawContext:
 
 
 def nau3d_short_array(v: m.ValueOf, material: m.MaterialDef) -> str:
-    """What Nau3D does with an array value (SAMPLER_ARRAY) fed to a uniform array that the GLSL
-    compiler shrank to one element (only element 0 is used): its GLUniform::setValues copies a
+    """What Nau3D does with an array value (SAMPLER_ARRAY) fed to a sampler (or int) uniform array that
+    the GLSL compiler shrank to one element (only element 0 is used): its GLUniform::setValues copies a
     one-element value from the address of the value object instead of its data, so the uniform gets
-    no unit the project asked for, and Nau3D samples no texture there (testArrayOfTextures - 2)."""
+    no unit the project asked for, and Nau3D samples no texture there (testArrayOfTextures - 2). Image
+    units are not affected (testArrayOfTextures - 3 matches Nau3D with a shrunk image array)."""
     return (f"valueof '{v.uniform}' feeds an array of ints to '{v.uniform.removesuffix('[0]')}' of shader "
             f"'{material.shader}', which has one active element: nauscat sets it to the value's first "
             "element; Nau3D does not (GLUniform::setValues reads a one-element array from the wrong "
@@ -113,7 +114,8 @@ def bind_program(prog, material: m.MaterialDef, rt) -> list["Binding"]:
                                               f"{v.dtype}", v.loc))
             continue
         fed.add(found)
-        if v.dtype == "INTARRAY" and int(getattr(uniform, "array_length", 1) or 1) == 1:
+        if v.dtype == "INTARRAY" and int(getattr(uniform, "array_length", 1) or 1) == 1 and \
+                (glsl.startswith("sampler") or glsl in ("int", "uint", "bool")):  # not image units
             rt.warn_once(nau3d_short_array(v, material), v.loc)
         bindings.append(Binding(uniform, make_getter(v, rt), v, glsl))
     if errors:
