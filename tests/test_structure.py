@@ -16,13 +16,6 @@ TABLES = {
     ("cli/parser.py", "build_parser"),  # the argparse table of every command and option
     ("comparison/report.py", "render_html"),  # the diff report's HTML template
 }
-# what is still over the limits (being split, issue 21): each entry may only shrink or go
-STILL_TO_SPLIT = {
-    "modules": {"physics/multiple.py"},
-    "functions": {"physics/multiple.py __init__", "physics/reference.py single_scattering_terms",
-                  "physics/truth.py radiance"},
-    "classes": set(),
-}
 
 
 def modules(package: Path = PACKAGE) -> dict[str, tuple[Path, bool]]:
@@ -178,7 +171,7 @@ def test_no_private_names_across_modules():
 def test_no_module_is_over_500_lines():
     long = {str(path.relative_to(PACKAGE)): n for path, _ in modules().values()
             if (n := len(path.read_text().splitlines())) > MAX_MODULE_LINES}
-    assert set(long) <= STILL_TO_SPLIT["modules"], long
+    assert long == {}
 
 
 def test_no_function_is_over_60_lines():
@@ -190,7 +183,7 @@ def test_no_function_is_over_60_lines():
                 n = node.end_lineno - node.lineno + 1
                 if n > MAX_FUNCTION_LINES:
                     long[f"{rel} {node.name}"] = n
-    assert set(long) <= STILL_TO_SPLIT["functions"], long
+    assert long == {}
 
 
 def test_no_class_has_more_than_15_public_methods():
@@ -202,4 +195,4 @@ def test_no_class_has_more_than_15_public_methods():
                           and not f.name.startswith("_")]
                 if len(public) > MAX_PUBLIC_METHODS:
                     big[f"{path.relative_to(PACKAGE)} {node.name}"] = len(public)
-    assert set(big) <= STILL_TO_SPLIT["classes"], big
+    assert big == {}

@@ -216,6 +216,14 @@ def single_scattering(atmosphere, origin, directions, sun_direction, samples=128
     return single_scattering_terms(atmosphere, origin, directions, sun_direction, samples, sun_samples)[0]
 
 
+def _view_column(half, rho):
+    """The column of a density along the view at the nodes: the exclusive sum of the whole sub-intervals
+    before each node's plus the interpolant's integral inside its own."""
+    totals = half * (rho @ _W)
+    start = np.cumsum(totals, axis=1) - totals
+    return start[:, :, None] + half[:, :, None] * (rho @ _S.T)
+
+
 def single_scattering_terms(atmosphere, origin, directions, sun_direction, samples=128, sun_samples=64, deltas=()):
     """single_scattering, and for each delta-M weight f in `deltas` the same integral with the Mie
     extinction lowered by f·β_M,sca in both transmittances (the single-scattering term of Nakajima
@@ -248,12 +256,7 @@ def single_scattering_terms(atmosphere, origin, directions, sun_direction, sampl
         r = np.sqrt(np.maximum(oo + 2.0 * t * b + t * t, 0.0))
         rho_r = a.density_rayleigh(r)
         rho_m = a.density_mie(r)
-        # τ_view at the nodes: exclusive sum of whole sub-intervals + interpolant integral inside
-        cols = []
-        for rho in (rho_r, rho_m):
-            totals = half * (rho @ _W)
-            start = np.cumsum(totals, axis=1) - totals
-            cols.append(start[:, :, None] + half[:, :, None] * (rho @ _S.T))
+        cols = [_view_column(half, rho) for rho in (rho_r, rho_m)]
         tau = cols[0][..., None] * a.beta_rayleigh + cols[1][..., None] * a.beta_mie_extinction
         if a.has_ozone:
             tau += _view_ozone(a, origin, d, t0, t)[..., None] * a.ozone_absorption

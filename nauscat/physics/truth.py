@@ -252,15 +252,7 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
     ground = {"albedo": np.zeros((n, 3)), "mu": np.zeros(n), "t_view": np.zeros((n, 3)), "t_sun": np.zeros((n, 3)),
               "rows": g}
     if len(g):
-        ground["albedo"][g] = a.albedo_at(points[g])
-        mu_g = ground["mu"]
-        mu_g[g] = np.clip(points[g] @ sun / a.planet_radius, -1.0, 1.0)
-        ground["t_view"][g] = reference.transmittance(a, origin, dirs[g])
-        lit = g[mu_g[g] > 0]
-        if len(lit):
-            ground["t_sun"][lit] = np.exp(-reference.optical_depth(a, a.planet_radius, mu_g[lit]))
-        direct = (ground["t_view"][g] * ground["albedo"][g] / math.pi * a.sun_irradiance * ground["t_sun"][g]
-                  * np.maximum(mu_g[g], 0.0)[:, None])
+        direct = _lit_ground(a, origin, dirs, points, sun, ground)
         order1[g] += direct
         uncertainty[g] += SINGLE_RELATIVE_ERROR * direct
     if by_order:
@@ -272,35 +264,62 @@ def radiance(atmosphere, origin, directions, sun_direction, *, orders=None, reso
         ground["sky_single"][g], ground["sky_multiple"][g], sky_unc, _ = sky.at(ground["mu"][g])
         uncertainty[g] += ground["albedo"][g] / math.pi * sky_unc
     if n_field:
-        parts = _field_parts(fine, a, origin, dirs, sun, t0, t1, ground, by_order, progress)
-        # light forward-scattered by Mie before or after its one wide-angle scattering: the scaled
-        # medium counts it in order 1 (its transmittance), so it is second-order light (TMS)
-        forward = tms[0] - single
-        # the forward peak's light is taken to be what its direction sees, on the peak's share on the
-        # view's side of the horizon; where the horizon cuts the peak that share is a model, bounded
-        # by the difference to the whole peak (zero away from the horizon)
-        uncertainty += np.abs(tms[2] - tms[0])
-        # light the peak scattered more than once takes a wider phase still: bounded by the TMS light
-        # with the envelope of the phase's change when convolved twice (physics/forward.py)
-        uncertainty += np.abs(tms[3] - tms[0])
-        multiple_part = parts["second"] + parts["rest"] + forward
-        if by_order:
-            by[:, 1] = parts["second"] + forward
-            if n_field >= 2:
-                each = parts["each"][:, 1:]  # orders 3.. from the transport field, scaled to the gather's sum
-                total_each = each.sum(axis=1)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    scale = np.where(np.abs(total_each) > 0, parts["rest"] / total_each, 1.0)
-                by[:, 2:] = each * scale[:, None, :]
-        if coarse is not None:
-            c_parts = _field_parts(coarse, a, origin, dirs, sun, t0, t1, ground, False, None)
-            uncertainty += np.abs(multiple_part - (c_parts["second"] + c_parts["rest"] + tms[1] - single))
-        if orders is None:
-            q = np.minimum(fine.tail_ratio if fine.tail_ratio is not None else np.full(3, 0.5), 0.95)
-            uncertainty += np.abs(parts["last"]) * q / (1.0 - q)
+        multiple_part = _scattered(precomputed, orders, a, origin, dirs, sun, t0, t1, ground, tms, single, by,
+                                   progress, uncertainty)
     total = order1 + multiple_part
     return Radiance(radiance=total, uncertainty=uncertainty, single=order1, multiple=multiple_part, kind=kind,
                     orders=top, converged=fine.converged, by_order=by)
+
+
+def _scattered(precomputed, orders, a, origin, dirs, sun, t0, t1, ground, tms, single, by, progress,
+               uncertainty):
+    """Orders 2 and up of N rays from the fields (and the forward peak's TMS light); adds their
+    uncertainty to `uncertainty` and fills `by` (orders 2..) when it is given."""
+    fine, coarse = precomputed.fine, precomputed.coarse
+    n_field = fine.orders
+    by_order = by is not None
+    parts = _field_parts(fine, a, origin, dirs, sun, t0, t1, ground, by_order, progress)
+    # light forward-scattered by Mie before or after its one wide-angle scattering: the scaled
+    # medium counts it in order 1 (its transmittance), so it is second-order light (TMS)
+    forward = tms[0] - single
+    # the forward peak's light is taken to be what its direction sees, on the peak's share on the
+    # view's side of the horizon; where the horizon cuts the peak that share is a model, bounded
+    # by the difference to the whole peak (zero away from the horizon)
+    uncertainty += np.abs(tms[2] - tms[0])
+    # light the peak scattered more than once takes a wider phase still: bounded by the TMS light
+    # with the envelope of the phase's change when convolved twice (physics/forward.py)
+    uncertainty += np.abs(tms[3] - tms[0])
+    multiple_part = parts["second"] + parts["rest"] + forward
+    if by_order:
+        by[:, 1] = parts["second"] + forward
+        if n_field >= 2:
+            each = parts["each"][:, 1:]  # orders 3.. from the transport field, scaled to the gather's sum
+            total_each = each.sum(axis=1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                scale = np.where(np.abs(total_each) > 0, parts["rest"] / total_each, 1.0)
+            by[:, 2:] = each * scale[:, None, :]
+    if coarse is not None:
+        c_parts = _field_parts(coarse, a, origin, dirs, sun, t0, t1, ground, False, None)
+        uncertainty += np.abs(multiple_part - (c_parts["second"] + c_parts["rest"] + tms[1] - single))
+    if orders is None:
+        q = np.minimum(fine.tail_ratio if fine.tail_ratio is not None else np.full(3, 0.5), 0.95)
+        uncertainty += np.abs(parts["last"]) * q / (1.0 - q)
+    return multiple_part
+
+
+def _lit_ground(a, origin, dirs, points, sun, ground) -> np.ndarray:
+    """The directly lit ground where the rows `ground["rows"]` meet it: fills their albedo, the sun's
+    cosine and both transmittances into `ground`; returns the sunlight it reflects into the view."""
+    g = ground["rows"]
+    ground["albedo"][g] = a.albedo_at(points[g])
+    mu_g = ground["mu"]
+    mu_g[g] = np.clip(points[g] @ sun / a.planet_radius, -1.0, 1.0)
+    ground["t_view"][g] = reference.transmittance(a, origin, dirs[g])
+    lit = g[mu_g[g] > 0]
+    if len(lit):
+        ground["t_sun"][lit] = np.exp(-reference.optical_depth(a, a.planet_radius, mu_g[lit]))
+    return (ground["t_view"][g] * ground["albedo"][g] / math.pi * a.sun_irradiance * ground["t_sun"][g]
+            * np.maximum(mu_g[g], 0.0)[:, None])
 
 
 def _field_parts(field, a, origin, dirs, sun, t0, t1, ground, by_order, progress):
