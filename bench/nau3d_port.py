@@ -26,6 +26,10 @@ ROOT = Path(__file__).resolve().parents[1]
 SHOT = Path(os.environ.get("NAU3D_SHOT", ROOT.parent / "shared" / "nau3d-engine" / "shot.sh"))
 OUT = ROOT / "bench" / "results" / "parity"
 SECONDS = 8  # Nau3D runs before the shot (the ports draw the same every frame)
+# the GPU reference marches 128 x 64 samples per pixel: a frame takes seconds on llvmpipe, and under load
+# the shot at 8 s could still show a frame drawn before the window had its size (the image squashed into
+# the lower 360 rows, as measured once for sunrise/reference.xml#rising); it gets longer
+SLOW = {"earth-from-space/reference.xml": 20, "sunrise/reference.xml": 20}
 # (project, pipelines): the 2016 Nau3D port, and the Unity and GPU Gems ports, in both scenes
 PORTS = [("earth-from-space/nau.xml", ("globe", "close", "limb")),
          ("earth-from-space/unity.xml", ("globe", "close", "limb")),
@@ -38,7 +42,10 @@ PORTS = [("earth-from-space/nau.xml", ("globe", "close", "limb")),
          # the LUT ports and the GPU reference, in the three views of the scene
          ("earth-from-space/hillaire.xml", ("globe", "close", "limb")),
          ("earth-from-space/bruneton.xml", ("globe", "close", "limb")),
-         ("earth-from-space/reference.xml", ("globe", "close", "limb"))]
+         ("earth-from-space/reference.xml", ("globe", "close", "limb")),
+         # and at sunrise, inside the atmosphere (the LUT ports' per-frame quad passes read the camera there)
+         ("sunrise/hillaire.xml", ("rising",)), ("sunrise/bruneton.xml", ("rising",)),
+         ("sunrise/reference.xml", ("rising",))]
 # Nau3D's stdout is a pipe: line-buffer it (stdbuf) so that its log is whole when shot.sh ends it
 STDBUF = ["stdbuf", "-oL", "-eL"] if shutil.which("stdbuf") else []
 # Nau3D's own harmless error: GLRenderTarget::addDepthTarget detaches the default depth before binding its
@@ -88,8 +95,10 @@ def one(project: str, pipeline: str, work: Path) -> dict:
         if r.returncode:
             return {**row, "outcome": "nauscat refuses", "why": r.stderr.strip().splitlines()[-1]}
     t0 = time.perf_counter()
-    shot = subprocess.run([*STDBUF, "bash", str(SHOT), str(exported), str(theirs), str(SECONDS)], capture_output=True,
-                          text=True, timeout=SECONDS + 60)
+    seconds = SLOW.get(project, SECONDS)
+    shot = subprocess.run([*STDBUF, "bash", str(SHOT), str(exported), str(theirs), str(seconds)], capture_output=True,
+                          text=True, timeout=seconds + 60)
+    row["nau3d_run_seconds"] = seconds
     row["nau3d_seconds"] = round(time.perf_counter() - t0, 1)
     errors = log_errors(Path(f"{theirs}.log"))
     row["nau3d_log_errors"] = errors[:5]
@@ -138,8 +147,12 @@ def main() -> int:
         "# The scattering ports in Nau3D itself\n\n"
         f"`python bench/nau3d_port.py` ({time.strftime('%Y-%m-%d')}): each port exported with `nauscat export --nau3d "
         "PROJECT#PIPELINE`, rendered by Nau3D (its GLUT demo, `../shared/nau3d-engine/shot.sh`, under Xvfb on "
-        f"llvmpipe, {SECONDS} s) and by nauscat (the original project), both at the project's 512x512, compared "
-        "as RGB 8-bit images. *matches*: mean ≤ 3 levels and ≤ 1 % of pixels more than 24 levels off.\n\n"
+        f"llvmpipe, {SECONDS} s; {max(SLOW.values())} s for the GPU reference, whose frames take seconds) and by "
+        "nauscat (the original project), both at the project's 512x512, compared as RGB 8-bit images. *matches*: "
+        "mean ≤ 3 levels and ≤ 1 % of pixels more than 24 levels off. The export carries what Nau3D "
+        "does differently (docs/nau3d-export.md): among others, it feeds RENDER_TARGET SIZE uniforms from attributes "
+        "(Nau3D reads them as (0, 0)), sets a quad pass's camera with a default pass before it and names its light "
+        "(Nau3D's quad pass sets neither).\n\n"
         f"**{matches} of {len(rows)}** views match.\n\n" + table(rows) + "\n")
     return 0
 

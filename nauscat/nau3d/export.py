@@ -11,6 +11,9 @@ GLUT demo opens as it is. Every construct `constructs` lists is rewritten as its
 - DEPTH_COMPONENT24 depth attachments become DEPTH_COMPONENT32F (Nau3D cannot make the former on Mesa);
 - a uniform fed from a render target's SIZE (Nau3D always gives it (0, 0)) is fed from a RENDERER
   attribute of type IVEC2 the export adds, holding that target's size as the export writes it;
+- a quad pass whose material reads CAMERA CURRENT gets a default pass before it with its camera and that
+  camera's viewport, drawing an empty scene (Nau3D's quad pass sets no camera), and LIGHT CURRENT in a
+  material a quad pass draws names the pass's light (Nau3D's quad pass sets no lights);
 - texture images are copied beside it. Model files, scripts and buffer data files are not carried
   yet: a project that names one is refused, located.
 The XML is rewritten with lxml, comments and layout kept."""
