@@ -1,6 +1,7 @@
 """Shared fixtures: one real EGL context for the render tests, and a writer for small projects."""
 from __future__ import annotations
 
+import os
 import textwrap
 from pathlib import Path
 
@@ -102,6 +103,12 @@ SLOW = (
 
 
 def pytest_configure(config):
+    # one cache of the studies' expensive results (the reference's multiple-scattering fields above
+    # all) for the whole session, unless the caller names one: tests share it, ~/.cache is untouched
+    if "NAUSCAT_CACHE" not in os.environ:
+        import tempfile
+
+        os.environ["NAUSCAT_CACHE"] = tempfile.mkdtemp(prefix="nauscat-test-cache-")
     config.addinivalue_line("markers", "gl: makes an OpenGL context in the test process")
     config.addinivalue_line("markers", "corpus: reads ../shared (Nau3D's example projects); skipped without it")
     config.addinivalue_line("markers", "slow: among the slowest tests; `-m 'not slow'` is the fast layer")

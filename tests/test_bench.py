@@ -121,24 +121,15 @@ def test_config_defines_reach_the_project():
 
 # ------------------------------------------------------------------------------ a real sweep
 @pytest.fixture(scope="module")
-def sweep_rows(tmp_path_factory):
-    import os
-
-    old = os.environ.get("NAUSCAT_CACHE")
-    os.environ["NAUSCAT_CACHE"] = str(tmp_path_factory.mktemp("cache"))
-    try:
-        configs = []
-        for name in ("unity-r10", "bruneton"):
-            project = nauscat.load(str(SUNRISE / f"{name}.xml"))
-            found = bench.configurations(project, "rising", (24, 24), quick=True)
-            base = [c for c in found if c.baseline and all(c.value(k) == v for k, v in bench.BASELINE.items())]
-            configs.append((base or found)[0])  # O'Neil's original (2 samples, 96 slices); Bruneton as written
-        rows = bench.run_sweep(configs, frames=2, warmup=1, workers=2, progress=False, quick=True)
-    finally:
-        if old is None:
-            os.environ.pop("NAUSCAT_CACHE", None)
-        else:
-            os.environ["NAUSCAT_CACHE"] = old
+def sweep_rows():
+    # the session's cache (conftest): the truths' fields are shared with the other tests
+    configs = []
+    for name in ("unity-r10", "bruneton"):
+        project = nauscat.load(str(SUNRISE / f"{name}.xml"))
+        found = bench.configurations(project, "rising", (24, 24), quick=True)
+        base = [c for c in found if c.baseline and all(c.value(k) == v for k, v in bench.BASELINE.items())]
+        configs.append((base or found)[0])  # O'Neil's original (2 samples, 96 slices); Bruneton as written
+    rows = bench.run_sweep(configs, frames=2, warmup=1, workers=2, progress=False, quick=True)
     return {r["method"]: r for r in rows}
 
 

@@ -151,4 +151,7 @@ def test_fresh_processes_give_bit_identical_pngs(tmp_path, runtime_factory):
         assert a.read_bytes() == b.read_bytes(), f"{name}: the two processes wrote different PNGs"
         pixels = np.asarray(Image.open(a))
         here = _render_in_process(project, runtime_factory)
-        assert pixels.tobytes() == here.tobytes(), f"{name}: the PNG differs from the in-process render"
+        # the PNG is what a window shows: the framebuffer's RGB, opaque (render -o without --alpha)
+        assert pixels.shape == here.shape[:2] + (3,)
+        assert pixels.tobytes() == np.ascontiguousarray(here[..., :3]).tobytes(), \
+            f"{name}: the PNG differs from the in-process render"

@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nauscat.render.gl.context import create_standalone
 from nauscat.render.resources import mipmaps
 
 
-@pytest.fixture(scope="module")
-def ctx():
-    c = create_standalone()
-    yield c
-    c.release()
+@pytest.fixture
+def ctx(gl_ctx):
+    """The suite's shared context (a context of its own, made and released here, left the shared one
+    not current: GL_INVALID_OPERATION in the next test that drew)."""
+    yield gl_ctx
+    assert gl_ctx.error == "GL_NO_ERROR"
 
 
 def _levels(ctx, tex, n):
@@ -64,6 +64,9 @@ def test_a_sampled_texture_draws_the_same_with_either_chain(ctx):
     vbo = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1, 1, 1], "f4").tobytes())
     vao = ctx.vertex_array(prog, [(vbo, "2f", "p")])
     out = []
+    # one framebuffer, kept (releasing the bound framebuffer of a standalone context, which has no
+    # screen to bind instead, leaves moderngl re-binding a deleted name: GL_INVALID_OPERATION later)
+    fbo = ctx.simple_framebuffer((17, 9))
     for use_cpu in (False, True):
         tex = ctx.texture((256, 128), 4, image.tobytes())
         if use_cpu:
@@ -71,11 +74,9 @@ def test_a_sampled_texture_draws_the_same_with_either_chain(ctx):
         else:
             tex.build_mipmaps()
         tex.filter = (0x2703, 0x2601)  # LINEAR_MIPMAP_LINEAR, LINEAR
-        fbo = ctx.simple_framebuffer((17, 9))
         fbo.use()
         tex.use(0)
         vao.render(mode=5)  # TRIANGLE_STRIP
         out.append(np.frombuffer(fbo.read(components=4), np.uint8).astype(int))
-        fbo.release()
         tex.release()
     assert np.array_equal(out[0], out[1])

@@ -66,7 +66,6 @@ def test_reference_layout_scores_a_ports_sky_ground_and_output(tmp_path, capsys,
 
     from nauscat.cli import main
 
-    monkeypatch.setenv("NAUSCAT_CACHE", str(tmp_path / "cache"))
     ref = tmp_path / "truth.npy"
     project = str(REPO / "projects" / "sunrise" / "bruneton.xml")
     assert main(["reference", project + "#rising", "-o", str(ref), "--size", "16x12", "--workers", "1"]) == 0
@@ -80,8 +79,12 @@ def test_reference_layout_scores_a_ports_sky_ground_and_output(tmp_path, capsys,
     assert set(np.unique(kind)) == {1, 2}  # the rising view: ground below, sky above, no space
     assert (kind[0] == 2).all() and (kind[-1] == 1).all()  # top row first: the sky on top
     lit = radiance > 1e-3 * radiance.max()
-    # measured 0.57 % at worst (one sky pixel next to the horizon; the goal is 0.5 %), 0.2 % typical
-    assert (sigma[lit] <= 0.01 * radiance[lit]).all() and np.median(sigma[lit] / radiance[lit]) < 0.005
+    # the bars carry the forward peak's bound since issue 24 (they were smaller than the real error
+    # near the sun): at 64x48 on this view measured 2.9 % at worst (sky next to the sun), 0.6 % at the
+    # 95th percentile, 0.01-0.3 % typical (bench/results/truth/uncertainty-64.json); issue 24's goal of
+    # 0.5 % everywhere is not met there
+    rel = sigma[lit] / radiance[lit]
+    assert rel.max() <= 0.03 and np.percentile(rel, 95) <= 0.01 and np.median(rel) < 0.005
     # Bruneton's port against the truth: its sky, its ground (a uniform albedo, as the reference's)
     # and its output within 0.02 (linear radiance; 8-bit output as a fraction): measured at most
     # 0.0065, 0.0019 and 1/255 over the pixels one in from the horizon
