@@ -86,6 +86,9 @@ NO_SHARED = f"needs ../shared (Nau3D's example projects and models, beside the c
 # node ids (or their prefixes) of the slowest tests, from `pytest --durations=60` on two cores
 SLOW = (
     "tests/test_bench.py", "tests/test_stability.py", "tests/test_fuzz.py", "tests/test_longrun.py",
+    # whole files whose many tests each start processes or solve the physics: 66 s of the fast layer's 110
+    "tests/test_untrusted.py", "tests/test_confine.py", "tests/test_physics_truth.py", "tests/test_lut_ports.py",
+    "tests/test_structure.py",
     "tests/test_readme.py::test_shell_command_runs_as_typed", "tests/test_readme.py::test_python_block_runs_as_typed",
     "tests/test_reference_gpu.py::test_reference_layout_scores_a_ports_sky_ground_and_output",
     "tests/test_reference_gpu.py::test_reference_command_writes_an_npy_that_diff_reads",

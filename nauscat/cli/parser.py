@@ -245,8 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
     ref.add_argument("--png", help="also write a tone-mapped PNG (the project's fExposure)")
 
     b = command("bench", "speed against accuracy: sweep methods, samples, tessellation, sizes (--quick: "
-                         "about 80 s of CPU time with nothing cached, 1.5 min on two cores shared with other "
-                         "work; the full sweep 10-20 min)")
+                         "about 50 s on two idle cores with nothing cached, 90 s of CPU time; the full sweep "
+                         "10-20 min)")
     b.add_argument("--scene", default="all", metavar="SCENE",
                    help="which scene folder's sky-filling view to measure: a folder of --projects whose methods "
                         "declare a RENDERER sBenchView (default all of them)")
@@ -267,7 +267,7 @@ def build_parser() -> argparse.ArgumentParser:
     _running(b)
 
     st = command("stability", "sweep where the methods fail: maps of error and NaN/Inf (--quick: about 40 s of "
-                              "CPU time, 20-25 s on two idle cores at best; the full sweep 3-5 min)")
+                              "CPU time, about 24 s on two idle cores; the full sweep 3-5 min)")
     st.add_argument("--quick", action="store_true", help="fewer points (145), 24x24")
     _scenes_folder(st)
     st.add_argument("-o", "--output", required=True, help="folder for stability.json and the maps (replaced when "
