@@ -14,6 +14,8 @@ import sys
 import time
 from pathlib import Path
 
+from nauscat.lifetime import alive, children
+
 MODES = ([], ["--lenient"], ["--strict"])
 # the stated bound is 10 s of CPU a script call; the run around it (start-up, the render, llvmpipe's
 # threads) is allowed 10 s of CPU more. CPU time, not wall time: the machine is shared
@@ -180,28 +182,6 @@ def case_npy(tmp: Path, rng):
     return ["diff", tmp / "a.npy", tmp / "a.npy"], None
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                with open(f"/proc/{entry}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry))
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
 def run_hygiene(tmp: Path, rng, env: dict, root: Path) -> dict:
     """Start a long render, end the parent with a signal, and look for its worker 1 s later."""
     frag = ("#version 330\nout vec4 c;\nvoid main() { float x = gl_FragCoord.x;\n"
@@ -211,9 +191,9 @@ def run_hygiene(tmp: Path, rng, env: dict, root: Path) -> dict:
     proc = subprocess.Popen([sys.executable, "-m", "nauscat", "render", str(p), "-o", str(tmp / "o.png")], cwd=root,
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 30
-    while not _children(proc.pid) and time.monotonic() < deadline:
+    while not children(proc.pid) and time.monotonic() < deadline:
         time.sleep(0.05)
-    workers = _children(proc.pid)
+    workers = children(proc.pid)
     time.sleep(1.0)
     proc.send_signal(sig)
     t0 = time.monotonic()
@@ -223,7 +203,7 @@ def run_hygiene(tmp: Path, rng, env: dict, root: Path) -> dict:
         proc.kill()
         proc.wait()
     time.sleep(max(0.0, 1.0 - (time.monotonic() - t0)))
-    left = [w for w in workers if _alive(w)]
+    left = [w for w in workers if alive(w)]
     for w in left:
         os.kill(w, signal.SIGKILL)
     outcome = "orphan" if left else ("refused" if workers else "exit none")

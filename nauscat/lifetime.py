@@ -46,3 +46,31 @@ def pool_worker_init(parent: int, threads: int | None = None) -> None:
     end_with_parent(parent)
     if threads is not None:
         os.environ["LP_NUM_THREADS"] = str(threads)
+
+
+def children(pid: int) -> list[int]:
+    """The pids whose parent is `pid` (from /proc; empty where there is no /proc)."""
+    out = []
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return out
+    for entry in entries:
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(entry))
+    return out
+
+
+def alive(pid: int) -> bool:
+    """Whether `pid` is running (a zombie is not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False

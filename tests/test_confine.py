@@ -10,33 +10,11 @@ import time
 
 import pytest
 
+from nauscat.lifetime import alive, children
 from tests.conftest import REPO
 from tests.test_untrusted import assert_clean_refusal, cli, heavy_project, quad_project
 
 SECRET = "nauscat-confine-secret-2b7d"
-
-
-def children(pid: int) -> list[int]:
-    """The pids whose parent is `pid` (from /proc)."""
-    out = []
-    for entry in os.listdir("/proc"):
-        if entry.isdigit():
-            try:
-                with open(f"/proc/{entry}/stat") as fh:
-                    fields = fh.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry))
-    return out
-
-
-def alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
 
 
 # ------------------------------------------------------------------------------- 6. process hygiene
